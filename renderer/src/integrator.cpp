@@ -100,7 +100,7 @@ TraceState Integrator::make_state() const {
   return s;
 }
 
-Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit) const {
+Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit, const bool* blocked) const {
   const Rgb sigma_t = m_scene.medium.sigma_t();
   Rgb out{0, 0, 0};
   if (!hit.hit()) {
@@ -113,14 +113,15 @@ Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit) const {
   // Two-sided surfaces: the normal faces the eye.
   const Vec3 n = al::dot(hit.normal, ray.dir) > 0 ? -1.0 * hit.normal : hit.normal;
   Rgb reflected{0, 0, 0};
-  for (const PointLight& light : m_scene.lights) {
+  for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
+    const PointLight& light = m_scene.lights[li];
     const Vec3 to_light = light.position - x;
     const double d = al::length(to_light);
     if (!(d > 0)) continue;
     const Vec3 wi = (1.0 / d) * to_light;
     const double cos_i = al::dot(n, wi);
     if (cos_i <= 0) continue;
-    if (m_rays.segment_occluded(light.position, x)) continue;
+    if (blocked ? blocked[li] : m_rays.segment_occluded(light.position, x)) continue;
     // ς = axis·(x - light)/d, the direction in which the light emits towards x.
     const double D = light.distribution(-al::dot(light.axis, wi));
     for (int c = 0; c < 3; ++c)
@@ -131,13 +132,58 @@ Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit) const {
   return out;
 }
 
-void Integrator::record_shadow_stats(const Ray& ray, Vec3 light, double t_s, TraceState& state,
-                                     std::size_t li) const {
-  if (li >= state.lit_fraction.size()) return;
-  state.shadow_boundaries[li] = shadows::boundary_count(state.intervals, t_s);
-  state.lit_fraction[li] =
-      t_s > 0 ? std::clamp(shadows::SegmentMeasure(ray.origin, ray.dir, light, t_s).of(state.intervals), 0.0, 1.0)
-              : 0.0;
+void Integrator::shadow_stats(const Ray& ray, Vec3 light, double t_s,
+                              const std::vector<shadows::Interval>& intervals, double& fraction,
+                              int& boundaries) {
+  boundaries = shadows::boundary_count(intervals, t_s);
+  fraction = t_s > 0 ? std::clamp(shadows::SegmentMeasure(ray.origin, ray.dir, light, t_s).of(intervals), 0.0, 1.0)
+                     : 0.0;
+}
+
+void Integrator::add_medium(const Ray& ray, std::size_t li,
+                            const std::vector<shadows::Interval>& intervals, TraceState& state,
+                            RaySample& s) const {
+  s.lit_intervals += static_cast<int>(intervals.size());
+  if (intervals.empty()) return;
+  const Medium& medium = m_scene.medium;
+  const Rgb sigma_t = medium.sigma_t();
+  const PointLight& light = m_scene.lights[li];
+  bool any = false;
+  for (int c = 0; c < 3; ++c) any = any || (medium.sigma_s[c] > 0 && light.intensity[c] > 0);
+  if (!any) return;
+  // One prepare per (ray, light), shared by intervals and channels.
+  const al::RayLightGeometry g =
+      al::ray_light_geometry(ray.origin, ray.dir, light.position, light.axis);
+  state.method->prepare(g, medium.phase, light.distribution);
+  // One batch for every (distinct σt of a lit channel, lit interval) pair: SIMD lanes of
+  // the closed form (batch.hpp), equal to per-interval evaluate() up to rounding.
+  int group[3] = {-1, -1, -1};  // channel -> index of its σt among the distinct ones
+  double distinct[3];
+  int n_distinct = 0;
+  for (int c = 0; c < 3; ++c) {
+    if (!(medium.sigma_s[c] > 0 && light.intensity[c] > 0)) continue;
+    for (int k = 0; k < n_distinct && group[c] < 0; ++k)
+      if (distinct[k] == sigma_t[c]) group[c] = k;
+    if (group[c] < 0) distinct[group[c] = n_distinct++] = sigma_t[c];
+  }
+  const std::size_t n_iv = intervals.size();
+  state.lane_sigma.clear();
+  state.lane_t0.clear();
+  state.lane_t1.clear();
+  for (int k = 0; k < n_distinct; ++k)
+    for (const auto& iv : intervals) {
+      state.lane_sigma.push_back(distinct[k]);
+      state.lane_t0.push_back(iv.t0);
+      state.lane_t1.push_back(iv.t1);
+    }
+  state.lane_out.resize(state.lane_sigma.size());
+  state.method->evaluate_batch(state.lane_sigma, state.lane_t0, state.lane_t1, state.lane_out);
+  for (int c = 0; c < 3; ++c) {
+    if (group[c] < 0) continue;
+    double a = 0;
+    for (std::size_t i = 0; i < n_iv; ++i) a += state.lane_out[group[c] * n_iv + i];
+    s.medium[c] += medium.sigma_s[c] * light.intensity[c] * a;
+  }
 }
 
 RaySample Integrator::trace(const Ray& ray, TraceState& state) const {
@@ -145,53 +191,64 @@ RaySample Integrator::trace(const Ray& ray, TraceState& state) const {
   const shadows::Hit hit = m_rays.intersect(ray);
   const double t_s = hit.t;
   s.z = t_s;
-  const Medium& medium = m_scene.medium;
-  const Rgb sigma_t = medium.sigma_t();
   for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
-    const PointLight& light = m_scene.lights[li];
-    m_shadows->lit_intervals(ray, light.position, t_s, state.intervals);
-    s.lit_intervals += static_cast<int>(state.intervals.size());
-    record_shadow_stats(ray, light.position, t_s, state, li);
-    if (state.intervals.empty()) continue;
-    bool any = false;
-    for (int c = 0; c < 3; ++c) any = any || (medium.sigma_s[c] > 0 && light.intensity[c] > 0);
-    if (!any) continue;
-    // One prepare per (ray, light), shared by intervals and channels.
-    const al::RayLightGeometry g =
-        al::ray_light_geometry(ray.origin, ray.dir, light.position, light.axis);
-    state.method->prepare(g, medium.phase, light.distribution);
-    // One batch for every (distinct σt of a lit channel, lit interval) pair: SIMD lanes of
-    // the closed form (batch.hpp), equal to per-interval evaluate() up to rounding.
-    int group[3] = {-1, -1, -1};  // channel -> index of its σt among the distinct ones
-    double distinct[3];
-    int n_distinct = 0;
-    for (int c = 0; c < 3; ++c) {
-      if (!(medium.sigma_s[c] > 0 && light.intensity[c] > 0)) continue;
-      for (int k = 0; k < n_distinct && group[c] < 0; ++k)
-        if (distinct[k] == sigma_t[c]) group[c] = k;
-      if (group[c] < 0) distinct[group[c] = n_distinct++] = sigma_t[c];
-    }
-    const std::size_t n_iv = state.intervals.size();
-    state.lane_sigma.clear();
-    state.lane_t0.clear();
-    state.lane_t1.clear();
-    for (int k = 0; k < n_distinct; ++k)
-      for (const auto& iv : state.intervals) {
-        state.lane_sigma.push_back(distinct[k]);
-        state.lane_t0.push_back(iv.t0);
-        state.lane_t1.push_back(iv.t1);
-      }
-    state.lane_out.resize(state.lane_sigma.size());
-    state.method->evaluate_batch(state.lane_sigma, state.lane_t0, state.lane_t1, state.lane_out);
-    for (int c = 0; c < 3; ++c) {
-      if (group[c] < 0) continue;
-      double a = 0;
-      for (std::size_t i = 0; i < n_iv; ++i) a += state.lane_out[group[c] * n_iv + i];
-      s.medium[c] += medium.sigma_s[c] * light.intensity[c] * a;
-    }
+    const Vec3 light = m_scene.lights[li].position;
+    m_shadows->lit_intervals(ray, light, t_s, state.intervals);
+    if (li < state.lit_fraction.size())
+      shadow_stats(ray, light, t_s, state.intervals, state.lit_fraction[li], state.shadow_boundaries[li]);
+    add_medium(ray, li, state.intervals, state, s);
   }
   s.surface = surface_term(ray, hit);
   return s;
+}
+
+void Integrator::trace_packet(const Ray* rays, int n, TraceState& state, RaySample* out) const {
+  constexpr int P = shadows::RayScene::packet_size;
+  n = std::min(n, P);
+  shadows::Hit hits[P];
+  m_rays.intersect_packet(rays, n, hits);
+  double t_s[P];
+  for (int i = 0; i < n; ++i) {
+    out[i] = RaySample{};
+    t_s[i] = hits[i].t;
+    out[i].z = t_s[i];
+  }
+  const std::size_t lights = m_scene.lights.size();
+  state.packet_lit_fraction.resize(P * lights);
+  state.packet_boundaries.resize(P * lights);
+  std::vector<shadows::Interval>* outs[P];
+  for (int i = 0; i < n; ++i) outs[i] = &state.packet_intervals[i];
+  // Per ray and light: blocked surface shadow ray (surface_term's test, traced as a packet).
+  bool blocked[P][8];
+  const bool packet_surface = lights <= 8;
+  for (std::size_t li = 0; li < lights; ++li) {
+    const PointLight& light = m_scene.lights[li];
+    m_shadows->lit_intervals_packet(rays, t_s, n, light.position, outs);
+    for (int i = 0; i < n; ++i) {
+      shadow_stats(rays[i], light.position, t_s[i], *outs[i], state.packet_lit_fraction[i * lights + li],
+                   state.packet_boundaries[i * lights + li]);
+      add_medium(rays[i], li, *outs[i], state, out[i]);
+    }
+    if (!packet_surface) continue;
+    // The surface points' shadow rays towards this light (RayScene::segment_occluded's test).
+    Vec3 dirs[P];
+    double t_far[P];
+    bool hit_blocked[P];
+    for (int i = 0; i < n; ++i) {
+      dirs[i] = rays[i].dir;
+      t_far[i] = 0;  // never blocked: no surface, or the point at the light
+      if (!hits[i].hit()) continue;
+      const Vec3 q = rays[i].origin + hits[i].t * rays[i].dir - light.position;
+      const double d = al::length(q);
+      if (!(d > 0)) continue;
+      dirs[i] = (1.0 / d) * q;
+      t_far[i] = d * (1 - 1e-4);
+    }
+    m_rays.occluded_packet(light.position, dirs, t_far, n, hit_blocked);
+    for (int i = 0; i < n; ++i) blocked[i][li] = hit_blocked[i];
+  }
+  for (int i = 0; i < n; ++i)
+    out[i].surface = surface_term(rays[i], hits[i], packet_surface ? blocked[i] : nullptr);
 }
 
 RaySample Integrator::trace_mc(const Ray& ray, std::mt19937_64& rng) const {
@@ -299,8 +356,87 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
   int done = static_cast<int>(std::count(f.tile_done.begin(), f.tile_done.end(), 1));
 
   tbb::enumerable_thread_specific<TraceState> states([&] { return integrator.make_state(); });
+  // The analytic methods trace 4×4 pixel blocks (one sub-pixel sample of each) as Embree
+  // packets. The blocks are aligned to the full frame, not to the window or the tile, and a
+  // block always holds all of its pixels inside the frame (those outside the tile are traced
+  // and dropped), so every pixel sees the same packets in a crop, a resumed render or any
+  // thread count as in the full frame.
+  constexpr int block = 4;
+  static_assert(block * block <= shadows::RayScene::packet_size);
+  const auto render_tile_packets = [&](int tile_index) {
+    TraceState& state = states.local();
+    const int tx = tile_index % tiles_x, ty = tile_index / tiles_x;
+    const int x_lo = w.x0 + tx * tile, x_hi = std::min(w.x1, x_lo + tile);
+    const int y_lo = w.y0 + ty * tile, y_hi = std::min(w.y1, y_lo + tile);
+    struct Acc {
+      Rgb sum{}, med{}, surf{};
+      double z_sum = 0, lit = 0;
+      int z_hits = 0;
+    };
+    std::vector<double>& light_sums = state.pixel_sums;  // [pixel of the block][2 · lights]
+    for (int by = y_lo / block * block; by < y_hi; by += block) {
+      if (cancelled()) return;  // the tile stays unfinished
+      for (int bx = x_lo / block * block; bx < x_hi; bx += block) {
+        int px_of[block * block], py_of[block * block];
+        int n = 0;
+        for (int j = 0; j < block; ++j)
+          for (int i = 0; i < block; ++i)
+            if (bx + i < cam.width && by + j < cam.height) {
+              px_of[n] = bx + i;
+              py_of[n] = by + j;
+              ++n;
+            }
+        Acc acc[block * block];
+        light_sums.assign(static_cast<std::size_t>(n) * 2 * lights, 0.0);
+        shadows::Ray rays[block * block];
+        RaySample samples[block * block];
+        for (int k = 0; k < spp; ++k) {
+          const int ix = k % gx, iy = k / gx;
+          for (int r = 0; r < n; ++r)
+            rays[r] = integrator.camera_ray(px_of[r] + (ix + 0.5) / gx, py_of[r] + (iy + 0.5) / gy);
+          integrator.trace_packet(rays, n, state, samples);
+          for (int r = 0; r < n; ++r) {
+            const RaySample& s = samples[r];
+            const Rgb l = s.radiance();
+            for (int c = 0; c < 3; ++c) {
+              acc[r].sum[c] += l[c];
+              acc[r].med[c] += s.medium[c];
+              acc[r].surf[c] += s.surface[c];
+            }
+            if (!std::isinf(s.z)) acc[r].z_sum += s.z, ++acc[r].z_hits;
+            acc[r].lit += s.lit_intervals;
+            for (std::size_t i = 0; i < lights; ++i) {
+              light_sums[(r * lights + i) * 2] += state.packet_lit_fraction[r * lights + i];
+              light_sums[(r * lights + i) * 2 + 1] += state.packet_boundaries[r * lights + i];
+            }
+          }
+        }
+        for (int r = 0; r < n; ++r) {
+          const int px = px_of[r], py = py_of[r];
+          if (px < x_lo || px >= x_hi || py < y_lo || py >= y_hi) continue;
+          float* out = &f.pixels[(static_cast<std::size_t>(py - w.y0) * w.width() + (px - w.x0)) * nc];
+          for (int c = 0; c < 3; ++c) {
+            out[c] = to_pixel(acc[r].sum[c] / spp);
+            out[3 + c] = to_pixel(acc[r].med[c] / spp);
+            out[6 + c] = to_pixel(acc[r].surf[c] / spp);
+          }
+          out[9] = acc[r].z_hits ? static_cast<float>(acc[r].z_sum / acc[r].z_hits)
+                                 : std::numeric_limits<float>::infinity();
+          out[10] = static_cast<float>(acc[r].lit / spp);
+          for (std::size_t i = 0; i < 2 * lights; ++i)
+            out[light_channels + i] = static_cast<float>(light_sums[r * 2 * lights + i] / spp);
+        }
+      }
+    }
+    f.tile_done[tile_index] = 1;
+    if (options.progress) {
+      std::lock_guard lock(progress_mutex);
+      options.progress(++done, tiles);
+    }
+  };
   const auto render_tile = [&](int tile_index) {
     if (f.tile_done[tile_index]) return;
+    if (!mc) return render_tile_packets(tile_index);
     TraceState& state = states.local();
     std::vector<double>& light_sums = state.pixel_sums;
     const int tx = tile_index % tiles_x, ty = tile_index / tiles_x;

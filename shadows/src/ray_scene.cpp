@@ -206,6 +206,24 @@ void record_crossing(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// The context of all_crossings_packet: one output per ray, found by the ray's id (Embree may
+// call the filter with the packet's width or, after switching to single-ray traversal, N = 1).
+struct PacketCrossingContext {
+  RTCIntersectContext base;
+  std::vector<RayScene::Crossing>* const* outs;
+};
+
+void record_packet_crossing(const RTCFilterFunctionNArguments* args) {
+  auto* context = reinterpret_cast<PacketCrossingContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    context->outs[RTCRayN_id(args->ray, args->N, i)]->push_back(
+        {RTCHitN_geomID(args->hit, args->N, i), RTCHitN_primID(args->hit, args->N, i),
+         RTCRayN_tfar(args->ray, args->N, i)});
+    args->valid[i] = 0;
+  }
+}
+
 }  // namespace
 
 void RayScene::all_crossings(const Ray& ray, double t_min, double t_max,
@@ -218,6 +236,37 @@ void RayScene::all_crossings(const Ray& ray, double t_min, double t_max,
   context.out = &out;
   RTCRay r = single_ray(ray, t_min, t_max);
   rtcOccluded1(m_impl->scene, &context.base, &r);
+}
+
+void RayScene::all_crossings_packet(const Ray* rays, const double* t_min, const double* t_max,
+                                    int n, std::vector<Crossing>* const* outs) const {
+  if (!m_impl->enumerable)
+    throw std::logic_error("RayScene::all_crossings_packet needs a scene built with enumerable = true");
+  PacketCrossingContext context;
+  rtcInitIntersectContext(&context.base);
+  context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  context.base.filter = record_packet_crossing;
+  context.outs = outs;
+  RTCRay16 r;
+  alignas(64) int valid[16];
+  for (int i = 0; i < 16; ++i) {
+    const bool on = i < n && t_max[i] >= t_min[i];
+    const Ray& ray = rays[i < n ? i : 0];
+    valid[i] = on ? -1 : 0;
+    r.org_x[i] = static_cast<float>(ray.origin.x);
+    r.org_y[i] = static_cast<float>(ray.origin.y);
+    r.org_z[i] = static_cast<float>(ray.origin.z);
+    r.dir_x[i] = static_cast<float>(ray.dir.x);
+    r.dir_y[i] = static_cast<float>(ray.dir.y);
+    r.dir_z[i] = static_cast<float>(ray.dir.z);
+    r.tnear[i] = on ? static_cast<float>(t_min[i]) : 0.f;
+    r.tfar[i] = on ? to_float_far(t_max[i]) : 0.f;
+    r.time[i] = 0;
+    r.mask[i] = 0xffffffffu;
+    r.id[i] = static_cast<unsigned>(i);
+    r.flags[i] = 0;
+  }
+  rtcOccluded16(valid, m_impl->scene, &context.base, &r);
 }
 
 void RayScene::intersect_packet(const Ray* rays, int n, Hit* hits) const {

@@ -152,6 +152,12 @@ class ExactShadows final : public ShadowMethod {
     volumes_of(light).lit_intervals(ray, t_max, out, scratch);
   }
 
+  void lit_intervals_packet(const Ray* rays, const double* t_max, int n, Vec3 light,
+                            std::vector<Interval>* const* outs) const override {
+    thread_local std::vector<RayScene::Crossing> scratch[RayScene::packet_size];
+    volumes_of(light).lit_intervals_packet(rays, t_max, n, outs, scratch);
+  }
+
  private:
   const ShadowVolumes& volumes_of(Vec3 light) const {
     for (const auto& v : m_volumes)

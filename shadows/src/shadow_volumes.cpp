@@ -153,8 +153,6 @@ void ShadowVolumes::lit_intervals(const Ray& ray, double t_max, std::vector<Inte
   out.clear();
   if (!(t_max > 0)) return;
   // Boundaries b_0 = 0 < crossings with side quads (placed on the exact planes) < t_max.
-  std::vector<double>& bounds = thread_local_bounds();
-  bounds.assign(1, 0.0);
   scratch.clear();
   std::size_t near_count = 0;
   if (!m_edges.empty()) {
@@ -174,6 +172,66 @@ void ShadowVolumes::lit_intervals(const Ray& ray, double t_max, std::vector<Inte
       if (leave < t_max) m_far_quads.all_crossings(ray, std::max(leave, 0.0), t_max, scratch);
     }
   }
+  classify(ray, t_max, scratch, near_count, out);
+}
+
+void ShadowVolumes::lit_intervals_packet(const Ray* rays, const double* t_max, int n,
+                                         std::vector<Interval>* const* outs,
+                                         std::vector<RayScene::Crossing>* scratch) const {
+  constexpr int packet = RayScene::packet_size;
+  n = std::min(n, packet);
+  std::vector<RayScene::Crossing>* lanes[packet];
+  double t_lo[packet], t_hi[packet], t_lo2[packet], t_hi2[packet];
+  std::size_t near_count[packet];
+  bool any = false;
+  for (int i = 0; i < n; ++i) {
+    scratch[i].clear();
+    lanes[i] = &scratch[i];
+    t_lo[i] = 0;
+    // Lanes with nothing to enumerate are switched off (t_max < t_min).
+    t_hi[i] = t_max[i] > 0 && !m_edges.empty() ? t_max[i] : -1.0;
+    any = any || t_hi[i] >= 0;
+  }
+  if (any) m_quads.all_crossings_packet(rays, t_lo, t_hi, n, lanes);
+  // The far shells only where a segment leaves the ball of m_inner_radius around the light:
+  // at most two ranges per ray, [0, enter] and [leave, t_max], one packet each.
+  bool any1 = false, any2 = false;
+  const double r2 = m_inner_radius * m_inner_radius;
+  for (int i = 0; i < n; ++i) {
+    near_count[i] = scratch[i].size();
+    t_lo2[i] = 0;
+    t_hi2[i] = -1;
+    if (!(t_hi[i] >= 0)) continue;
+    const Vec3 w = m_light - rays[i].origin;
+    const double x_h = dot(w, rays[i].dir);
+    const double h2 = std::max(0.0, dot(w, w) - x_h * x_h);
+    if (h2 >= r2) continue;  // the whole of [0, t_max]: range 1 as it is
+    const double half = std::sqrt(r2 - h2);
+    const double enter = x_h - half, leave = x_h + half;
+    t_hi[i] = enter > 0 ? std::min(enter, t_max[i]) : -1.0;
+    if (leave < t_max[i]) {
+      t_lo2[i] = std::max(leave, 0.0);
+      t_hi2[i] = t_max[i];
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    any1 = any1 || t_hi[i] >= t_lo[i];
+    any2 = any2 || t_hi2[i] >= t_lo2[i];
+  }
+  if (any1) m_far_quads.all_crossings_packet(rays, t_lo, t_hi, n, lanes);
+  if (any2) m_far_quads.all_crossings_packet(rays, t_lo2, t_hi2, n, lanes);
+  for (int i = 0; i < n; ++i) {
+    outs[i]->clear();
+    if (t_max[i] > 0) classify(rays[i], t_max[i], scratch[i], near_count[i], *outs[i]);
+  }
+}
+
+void ShadowVolumes::classify(const Ray& ray, double t_max,
+                             const std::vector<RayScene::Crossing>& scratch,
+                             std::size_t near_count, std::vector<Interval>& out) const {
+  out.clear();
+  std::vector<double>& bounds = thread_local_bounds();
+  bounds.assign(1, 0.0);
   for (std::size_t ci = 0; ci < scratch.size(); ++ci) {
     const auto& c = scratch[ci];
     const Edge& e = m_edges[ci < near_count ? c.triangle / 2 : c.triangle / (2 * (shells - 1))];

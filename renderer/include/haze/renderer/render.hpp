@@ -10,6 +10,7 @@
 //     tested with a shadow ray, and attenuated by e^{-σt t_s} towards the eye;
 //   - a ray that escapes sees the background attenuated by e^{-σt·∞} (0 unless σt = 0).
 // Method "mc" instead estimates the medium integral by Monte Carlo (see trace_mc).
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -97,6 +98,11 @@ struct TraceState {
   std::vector<double> pixel_sums;  // render()'s per-pixel accumulator of the two above
   // Lanes of the batched segment evaluation: (σt, t0, t1) in, A out.
   std::vector<double> lane_sigma, lane_t0, lane_t1, lane_out;
+  // trace_packet(): the intervals of each ray of the packet, and per ray i and light l the
+  // lit fraction and boundary count at [i · lights + l].
+  std::array<std::vector<shadows::Interval>, shadows::RayScene::packet_size> packet_intervals;
+  std::vector<double> packet_lit_fraction;
+  std::vector<int> packet_boundaries;
 };
 
 class Integrator {
@@ -117,6 +123,13 @@ class Integrator {
   TraceState make_state() const;
   // The analytic estimate for one ray.
   RaySample trace(const shadows::Ray& ray, TraceState& state) const;
+  // trace() for up to shadows::RayScene::packet_size rays at once (out[i] for rays[i]), with
+  // the primary rays, the shadow-volume queries and the surface's shadow rays traced as Embree
+  // packets (coherent rays, such as a 4×4 pixel block's, share the traversal); the per-light
+  // statistics go to state.packet_lit_fraction / packet_boundaries. Equal to trace() ray by
+  // ray except where Embree's packet and single-ray kernels differ within single precision
+  // (rays grazing an edge); for a given set of rays the result is always the same.
+  void trace_packet(const shadows::Ray* rays, int n, TraceState& state, RaySample* out) const;
   // One unbiased Monte Carlo sample for one ray: per light, one equiangular and one
   // exponential-distance sample of the medium integral combined by the balance heuristic
   // (one-sample MIS), each with a shadow ray; the surface term as in trace().
@@ -130,10 +143,18 @@ class Integrator {
   Integrator(const Scene& scene, const std::vector<shadows::TriangleMesh>& meshes,
              std::function<std::unique_ptr<airlight::SegmentMethod>()> method_factory,
              const std::string& shadows);
-  Rgb surface_term(const shadows::Ray& ray, const shadows::Hit& hit) const;
-  // Fills state.lit_fraction[li] and state.shadow_boundaries[li] from state.intervals.
-  void record_shadow_stats(const shadows::Ray& ray, Vec3 light, double t_s, TraceState& state,
-                           std::size_t li) const;
+  // blocked[l]: whether light l's shadow ray from the surface point is blocked, or nullptr to
+  // trace those rays here.
+  Rgb surface_term(const shadows::Ray& ray, const shadows::Hit& hit,
+                   const bool* blocked = nullptr) const;
+  // The lit fraction and the boundary count of [0, t_s] for the intervals of one light.
+  static void shadow_stats(const shadows::Ray& ray, Vec3 light, double t_s,
+                           const std::vector<shadows::Interval>& intervals, double& fraction,
+                           int& boundaries);
+  // Adds light li's single scattering over `intervals` to s.medium (and their count).
+  void add_medium(const shadows::Ray& ray, std::size_t li,
+                  const std::vector<shadows::Interval>& intervals, TraceState& state,
+                  RaySample& s) const;
 
   const Scene& m_scene;
   shadows::RayScene m_rays;

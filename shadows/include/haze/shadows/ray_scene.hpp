@@ -89,6 +89,13 @@ class RayScene {
   // particular order; a triangle may be reported more than once (Embree may store it in
   // several leaves). Needs a scene built with enumerable = true (else throws std::logic_error).
   void all_crossings(const Ray& ray, double t_min, double t_max, std::vector<Crossing>& out) const;
+  // all_crossings for up to packet_size rays (any origins) traced as one Embree packet: for
+  // i < n, appends to *outs[i] the crossings of rays[i] with t in [t_min[i], t_max[i]]; a lane
+  // with !(t_max[i] >= t_min[i]) is not traced. The candidates are those of all_crossings up
+  // to single-precision grazing cases (a ray through a shared edge may report either quad);
+  // for a given set of rays the result does not depend on the thread or the call order.
+  void all_crossings_packet(const Ray* rays, const double* t_min, const double* t_max, int n,
+                            std::vector<Crossing>* const* outs) const;
 
   // Up to packet_size rays (any origins) as one Embree packet: hits[i] = intersect(rays[i]),
   // with t_min 0 and t_max +∞, for i < n.

@@ -37,6 +37,13 @@ class ShadowMethod {
   // the hot path allocates nothing once it has grown. Thread-safe.
   virtual void lit_intervals(const Ray& ray, Vec3 light, double t_max,
                              std::vector<Interval>& out) const = 0;
+  // lit_intervals for up to RayScene::packet_size rays and one light: *outs[i] for rays[i]
+  // and t_max[i]. The exact method traces its shadow-volume queries for them as one Embree
+  // packet (see ShadowVolumes::lit_intervals_packet); the others go ray by ray.
+  virtual void lit_intervals_packet(const Ray* rays, const double* t_max, int n, Vec3 light,
+                                    std::vector<Interval>* const* outs) const {
+    for (int i = 0; i < n; ++i) lit_intervals(rays[i], light, t_max[i], *outs[i]);
+  }
 };
 
 // The default method: the most accurate one available.

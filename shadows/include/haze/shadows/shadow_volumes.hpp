@@ -53,8 +53,22 @@ class ShadowVolumes {
   // +∞). `scratch` is reused between calls. Thread-safe.
   void lit_intervals(const Ray& ray, double t_max, std::vector<Interval>& out,
                      std::vector<RayScene::Crossing>& scratch) const;
+  // The same for up to RayScene::packet_size rays at once (*outs[i] for rays[i], t_max[i]):
+  // the side quads are enumerated for all of them as one Embree packet (coherent rays, such
+  // as the camera rays of a 4×4 pixel block, share the traversal), then each ray's pieces are
+  // classified as above. scratch[i] is reused between calls. For a given set of rays the result
+  // does not depend on the thread or the call order; it equals lit_intervals() ray by ray up
+  // to candidates Embree's packet and single-ray kernels report differently within single
+  // precision of a quad's edge.
+  void lit_intervals_packet(const Ray* rays, const double* t_max, int n,
+                            std::vector<Interval>* const* outs,
+                            std::vector<RayScene::Crossing>* scratch) const;
 
  private:
+  // Boundaries from the crossings (the first near_count from the first shell), the pieces
+  // between them and one shadow ray each: the lit intervals into `out`.
+  void classify(const Ray& ray, double t_max, const std::vector<RayScene::Crossing>& crossings,
+                std::size_t near_count, std::vector<Interval>& out) const;
   struct Edge {
     Vec3 a, b;       // the edge's end points (double precision, as in the mesh)
     Vec3 normal;     // (a - light) × (b - light): the plane through the light and the edge
