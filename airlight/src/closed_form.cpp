@@ -121,6 +121,7 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
   for (int i = -np; i <= np; ++i)
     for (int j = -nd; j <= nd; ++j)
       if (i + j >= 0) m_gamma[i + j] += phi(i) * del(j);
+  m_workspace.forget_gamma();  // the per-H adjoint solutions belong to the old γ
   m_moments.resize(m_gamma.size());
   m_gamma_re.resize(m_gamma.size());
   m_gamma_im.resize(m_gamma.size());
@@ -135,9 +136,7 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
 double ClosedFormMethod::evaluate(double sigma_t, double t0, double t1) {
   if (!(t1 > t0)) return 0;
   const SegmentEnds ends = segment_ends(m_geometry, sigma_t, t0, t1);
-  m_last_route = trig_moments(ends, m_moments, m_workspace);
-  double sum = m_gamma[0].real() * m_moments[0].real();
-  for (std::size_t k = 1; k < m_gamma.size(); ++k) sum += 2 * (m_gamma[k] * m_moments[k]).real();
+  const double sum = trig_moment_sum(ends, m_gamma, m_moments, m_workspace, m_last_route);
   if (sum == 0 || !std::isfinite(sum)) return 0;
   // e^{log prefactor} · sum, combined in the exponent so that neither factor over- or
   // underflows on its own.

@@ -60,6 +60,14 @@ inline DD dot(const Vec3DD& a, const Vec3DD& b) { return add(add(mul(a.x, b.x), 
 
 }  // namespace
 
+// The baseline x86-64 build has no FMA instruction, so std::fma is a call into libm (21 of
+// them here: 60% of this function's time in a render profile). A clone for CPUs with FMA,
+// picked at load time, inlines them; both clones compute the same correctly rounded fma, and
+// the project compiles with -std=c++20 (no floating-point contraction), so they return the
+// same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("fma", "default")))
+#endif
 RayLightGeometry ray_light_geometry(Vec3 eye, Vec3 dir_in, Vec3 light, Vec3 axis) {
   RayLightGeometry g;
   // w = eye - light, exact as double-doubles.

@@ -35,6 +35,7 @@
 //                   Beyond 46/H the integrand is below e^{-46} = 1e-20 of its start.
 #include "haze/airlight/moments.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -202,7 +203,143 @@ SegmentEnds segment_ends(const RayLightGeometry& g, double sigma_t, double t0, d
   return s;
 }
 
-MomentRoute trig_moments(const SegmentEnds& s, std::span<cplx> out, MomentWorkspace& ws) {
+namespace {
+
+// The cache entry of H in ws (a fresh one, evicting the oldest of three, if H is not there).
+OlverAdjoint& cache_entry(MomentWorkspace& ws, double H, std::size_t n) {
+  for (auto& e : ws.per_h)
+    if (e.valid && e.H == H && e.n == n) return e;
+  OlverAdjoint& e = ws.per_h[ws.next_slot];
+  ws.next_slot = (ws.next_slot + 1) % 3;
+  e.valid = true;
+  e.H = H;
+  e.n = n;
+  e.growth = homogeneous_growth(H, n, kForwardGrowthLimit);
+  e.K = 0;
+  return e;
+}
+
+// Olver's elimination for H (the same steps and stopping index K as trig_moments' solve),
+// then the adjoint solve T^T z = g, g_k = γ_k (k ≤ N), 0 beyond. With T = L U, L lower
+// bidiagonal (diagonal m_k, subdiagonal a_k), U unit upper (superdiagonal c'_k = c_k/m_k):
+//   U^T y = g:  y_k = g_k - c'_{k-1} y_{k-1};   L^T z = y:  z_k = (y_k - a_{k+1} z_{k+1}) / m_k,
+// with a_{k+1} = -k.
+void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma, MomentWorkspace& ws) {
+  const std::size_t n = e.n;
+  const double H = e.H;
+  auto& cp = ws.c;   // c'_k
+  auto& im = ws.d;   // 1/m_k
+  cp.resize(std::max<std::size_t>(cp.size(), n + 2));
+  im.resize(std::max<std::size_t>(im.size(), n + 2));
+  double sensitivity2 = 1;
+  std::size_t k = 1;
+  constexpr std::size_t k_limit = 1 << 20;
+  for (;; ++k) {
+    if (k + 1 >= cp.size()) {
+      cp.resize(2 * cp.size());
+      im.resize(2 * im.size());
+    }
+    const double kd = static_cast<double>(k);
+    const cplx bcoef = -2.0 * cplx(-H, kd);
+    const double ak = -(kd - 1);
+    const cplx m = k == 1 ? bcoef : bcoef - ak * cp[k - 1];
+    const cplx inv_m = reciprocal(m);
+    im[k] = inv_m;
+    cp[k] = (kd + 1) * inv_m;
+    if (k >= n) {
+      sensitivity2 *= std::norm(cp[k]);
+      if (sensitivity2 < kOlverSensitivity * kOlverSensitivity || k >= k_limit) break;
+    }
+  }
+  const std::size_t K = k;
+  e.z.resize(K + 1);
+  // y into z, then z in place.
+  cplx y = 0;
+  for (std::size_t j = 1; j <= K; ++j) {
+    const cplx g = j <= n ? gamma[j] : cplx(0, 0);
+    y = j == 1 ? g : g - cp[j - 1] * y;
+    e.z[j] = y;
+  }
+  cplx znext = 0;
+  for (std::size_t j = K; j >= 1; --j) {
+    // a_{j+1} = -j; z_{K+1} = 0.
+    const cplx zj = (e.z[j] + static_cast<double>(j) * znext) * im[j];
+    e.z[j] = zj;
+    znext = zj;
+  }
+  e.K = K;
+  // Blocked, transposed copy for block_sums: B ≈ √K, wr[r·J + j] = Re z_{jB+r+1}.
+  std::size_t B = 8;
+  while (B * B < K) B += 4;
+  const std::size_t J = (K + B - 1) / B;
+  e.block = B;
+  e.blocks = J;
+  e.wr.assign(B * J, 0.0);
+  e.wi.assign(B * J, 0.0);
+  for (std::size_t i = 0; i < K; ++i) {
+    const std::size_t j = i / B, r = i % B;
+    e.wr[r * J + j] = e.z[i + 1].real();
+    e.wi[r * J + j] = e.z[i + 1].imag();
+  }
+}
+
+// x^p by binary powering in long double (rounded once to double).
+inline cplx power(cplx x, std::size_t p) {
+  using lcplx = std::complex<long double>;
+  lcplx r = 1, y(x);
+  while (p) {
+    if (p & 1) r *= y;
+    y *= y;
+    p >>= 1;
+  }
+  return cplx(r);
+}
+
+// Σ_{k=1}^{K} z_k x^k at the two ends x = xa, xb, blocked: with w_i = z_{i+1} and blocks of
+// B coefficients, Σ_k z_k x^k = x Σ_j q_j X^j, X = x^B, q_j = Σ_{r<B} w_{jB+r} x^r. The J
+// block polynomials run as independent Horner chains across j (vectorisable, no latency
+// chain of length K), X comes from long double powering and the outer Horner in X (J steps)
+// runs in long double, so a chain of roundings is ~B + J long instead of K: measured on the
+// high-order table this halves the worst error of a plain double Horner over K.
+void block_sums(const OlverAdjoint& e, cplx xa, cplx xb, std::vector<double>& scratch, cplx& pa,
+                cplx& pb) {
+  const std::size_t B = e.block, J = e.blocks;
+  scratch.resize(4 * J);
+  double* __restrict qar = scratch.data();
+  double* __restrict qai = qar + J;
+  double* __restrict qbr = qai + J;
+  double* __restrict qbi = qbr + J;
+  for (std::size_t j = 0; j < J; ++j) qar[j] = qai[j] = qbr[j] = qbi[j] = 0;
+  const double ar = xa.real(), ai = xa.imag(), br = xb.real(), bi = xb.imag();
+  for (std::size_t r = B; r-- > 0;) {
+    const double* __restrict wr = e.wr.data() + r * J;
+    const double* __restrict wi = e.wi.data() + r * J;
+    for (std::size_t j = 0; j < J; ++j) {
+      const double tar = qar[j] * ar - qai[j] * ai + wr[j];
+      const double tai = qar[j] * ai + qai[j] * ar + wi[j];
+      const double tbr = qbr[j] * br - qbi[j] * bi + wr[j];
+      const double tbi = qbr[j] * bi + qbi[j] * br + wi[j];
+      qar[j] = tar;
+      qai[j] = tai;
+      qbr[j] = tbr;
+      qbi[j] = tbi;
+    }
+  }
+  using lcplx = std::complex<long double>;
+  const lcplx Xa(power(xa, B)), Xb(power(xb, B));
+  lcplx sa = 0, sb = 0;
+  for (std::size_t j = J; j-- > 0;) {
+    sa = sa * Xa + lcplx(qar[j], qai[j]);
+    sb = sb * Xb + lcplx(qbr[j], qbi[j]);
+  }
+  pa = cplx(sa * lcplx(xa));
+  pb = cplx(sb * lcplx(xb));
+}
+
+// trig_moments, and with non-empty gamma trig_moment_sum's Olver route: there *olver_sum
+// receives Σ_{k=1}^{N} γ_k M_k and out[1..N] is left untouched.
+MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorkspace& ws,
+                         std::span<const cplx> gamma, cplx* olver_sum) {
   if (out.empty()) return MomentRoute::zero_extinction;
   const std::size_t n = out.size() - 1;  // highest order N
   const End a = end_at(s.v_a);
@@ -236,7 +373,8 @@ MomentRoute trig_moments(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   // B_k = (1 - sin θb) f_b e^{ikθb} - (1 - sin θa) e^{ikθa}, by running powers.
   const double wb = b.one_minus_sin * fb, wa = a.one_minus_sin;
 
-  const double growth = homogeneous_growth(s.H, n, kForwardGrowthLimit);
+  OlverAdjoint* entry = gamma.empty() ? nullptr : &cache_entry(ws, s.H, n);
+  const double growth = entry ? entry->growth : homogeneous_growth(s.H, n, kForwardGrowthLimit);
   if (growth <= kForwardGrowthLimit && growth * std::max(1.0, s.H * s.v_a) <= kForwardLossLimit) {
     // M_1: Re M_1 = -H M_0 - B_0 (the recurrence at k = 0, with M_{-1} = conj M_1), and
     // Im M_1 = ∫ f sin θ = M_0 - ∫ f (1 - sin θ) dθ with ∫ f (1 - sin θ) dθ = 4 ∫ e^{..}/(1+v²)² dv
@@ -258,6 +396,22 @@ MomentRoute trig_moments(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   if (s.H < 1 && s.H * s.v_a > kForwardLossLimit && moments_far_tail(s, out, ws.piece))
     return MomentRoute::short_interval;
 
+  if (entry) {
+    // Olver through the adjoint (trig_moment_sum): S = Σ z_k d_k - (K + 1) z_K M_{K+1},
+    // d_k = -2 (w_b e^{ikθb} - w_a e^{ikθa}), M_{K+1} the asymptotic boundary value below.
+    if (entry->K == 0) solve_adjoint(*entry, gamma, ws);
+    const std::size_t K = entry->K;
+    cplx pa, pb;
+    block_sums(*entry, a.e, wb != 0 ? b.e : cplx(0, 0), ws.sums, pa, pb);
+    const double kk = static_cast<double>(K + 1);
+    auto particular = [&](double w, const End& e) -> cplx {
+      if (w == 0) return 0;
+      return -w * reciprocal(cplx(s.H + e.e.real(), -kk * e.one_minus_sin)) * power(e.e, K + 1);
+    };
+    const cplx boundary = particular(wb, b) - particular(wa, a);
+    *olver_sum = -2.0 * (wb * pb - wa * pa) - kk * entry->z[K] * boundary;
+    return MomentRoute::olver;
+  }
   // Olver: equations k = 1..K-1,  a_k M_{k-1} + b_k M_k + c_k M_{k+1} = d_k with
   // a_k = -(k - 1), b_k = -2(ik - H), c_k = k + 1, d_k = -2 B_k, and M_K = 0.
   auto& cp = ws.c;
@@ -314,6 +468,26 @@ MomentRoute trig_moments(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     next = y;
   }
   return MomentRoute::olver;
+}
+
+}  // namespace
+
+MomentRoute trig_moments(const SegmentEnds& s, std::span<cplx> out, MomentWorkspace& ws) {
+  return moments_impl(s, out, ws, {}, nullptr);
+}
+
+double trig_moment_sum(const SegmentEnds& s, std::span<const cplx> gamma, std::span<cplx> moments,
+                       MomentWorkspace& ws, MomentRoute& route) {
+  if (gamma.empty()) {
+    route = MomentRoute::zero_extinction;
+    return 0;
+  }
+  cplx olver_sum = 0;
+  route = moments_impl(s, moments.first(gamma.size()), ws, gamma, &olver_sum);
+  if (route == MomentRoute::olver) return gamma[0].real() * moments[0].real() + 2 * olver_sum.real();
+  double sum = gamma[0].real() * moments[0].real();
+  for (std::size_t k = 1; k < gamma.size(); ++k) sum += 2 * (gamma[k] * moments[k]).real();
+  return sum;
 }
 
 }  // namespace haze::airlight

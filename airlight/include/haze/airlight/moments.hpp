@@ -10,6 +10,7 @@
 //
 // where γ_k are the trigonometric coefficients of Φ(-sin θ)·D(d_el sin θ + d_c cos θ).
 #include <complex>
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -33,15 +34,51 @@ SegmentEnds segment_ends(const RayLightGeometry& geometry, double sigma_t, doubl
 // Which evaluation route trig_moments took (for tests, studies and statistics).
 enum class MomentRoute { zero_extinction, forward, olver, short_interval };
 
+// Per-H data of trig_moment_sum for one coefficient vector γ (see there): the route test's
+// homogeneous growth and, once an interval has taken Olver's route, the adjoint solution
+// z = T^{-T} g of Olver's tridiagonal system and its stopping index K.
+struct OlverAdjoint {
+  bool valid = false;
+  double H = 0;
+  std::size_t n = 0;          // highest order N
+  double growth = 0;          // homogeneous_growth(H, N, cap)
+  std::size_t K = 0;          // 0 until the adjoint has been solved
+  std::vector<std::complex<double>> z;  // z_1..z_K (z[0] unused)
+  std::size_t block = 0, blocks = 0;    // z in blocks of `block`, transposed (moments.cpp)
+  std::vector<double> wr, wi;
+};
+
 // Scratch space reused across calls (no allocation once grown).
 struct MomentWorkspace {
   std::vector<std::complex<double>> c, d;  // Olver's elimination coefficients
   std::vector<std::complex<double>> piece;  // the far-tail route's moments of one piece
+  // trig_moment_sum's cache: the last three H (a ray's three colour channels), valid for the
+  // γ of the calls since the last forget_gamma().
+  OlverAdjoint per_h[3];
+  std::vector<double> sums;  // scratch of the blocked sums
+  unsigned next_slot = 0;
+  void forget_gamma() {
+    for (auto& e : per_h) e.valid = false;
+  }
 };
 
 // out[k] = M_k for k = 0..out.size()-1. Accuracy: |error of M_k| ≤ ~1e-14·M_0 over the whole
 // domain (see the tests). Returns the route used. Never NaN/Inf for valid ends.
 MomentRoute trig_moments(const SegmentEnds& ends, std::span<std::complex<double>> out,
                          MomentWorkspace& workspace);
+
+// The same moments folded into the segment's sum,
+//   Re γ_0 · M_0 + 2 Re Σ_{k=1}^{N} γ_k M_k,   N = gamma.size() - 1,
+// by the same routes. On Olver's route the moments are not formed: the tridiagonal system
+// T M = d - c_K M_{K+1} e_K (k = 1..K) has coefficients that depend on H only and a right-hand
+// side d_k = -2 B_k linear in the powers e^{ikθ} of the two ends, so with the adjoint solution
+// z = T^{-T} (γ_1..γ_N, 0, ...) (computed once per H and γ and kept in the workspace)
+//   Σ γ_k M_k = Σ_{k=1}^{K} z_k d_k - (K + 1) z_K M_{K+1},
+// two polynomials in e^{iθa} and e^{iθb} of degree K: O(K) multiply-adds per interval and no
+// division. The caller calls workspace.forget_gamma() whenever γ changes. `moments` is
+// scratch of gamma.size() entries (on the other routes it returns M_k, on Olver's only M_0).
+double trig_moment_sum(const SegmentEnds& ends, std::span<const std::complex<double>> gamma,
+                       std::span<std::complex<double>> moments, MomentWorkspace& workspace,
+                       MomentRoute& route);
 
 }  // namespace haze::airlight
