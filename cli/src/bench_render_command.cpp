@@ -9,6 +9,10 @@
 // of |ΔL| / mean intensity) is below --target (default 1e-4) or N passes --max-steps. Prints
 // the wall times and the ratio raymarch/closed-form at the first N that meets the target.
 // --scale renders at a fraction of the scenes' resolution (768×768 for the paper scenes).
+// --search-scale S runs the search for N at that (smaller) scale, then renders raymarch:N at
+// --scale and measures its error there, doubling N at --scale until the target is met: the
+// full-size comparison costs one or two ray-marched renders per scene instead of the whole
+// search.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,7 +34,15 @@ struct Options {
   int threads = 0;
   double target = 1e-4;
   int max_steps = 4096;
+  double search_scale = 0;  // 0: search at --scale itself
 };
+
+hr::Scene scaled(const hr::Scene& base, double scale) {
+  hr::Scene scene = base;
+  scene.camera.width = std::max(1, static_cast<int>(std::lround(base.camera.width * scale)));
+  scene.camera.height = std::max(1, static_cast<int>(std::lround(base.camera.height * scale)));
+  return scene;
+}
 
 // Fig.-5 mean error of a against b over R, G, B.
 double image_error(const hr::Frame& a, const hr::Frame& b) {
@@ -45,36 +57,66 @@ double image_error(const hr::Frame& a, const hr::Frame& b) {
   return mean_b > 0 ? err / mean_b : err;
 }
 
+// The smallest N = 4, 8, ... up to max_steps whose raymarch:N image is within target of the
+// closed form `ref` (the last N tried when none is); its frame and error into f, e.
+int search_steps(const hr::Scene& scene, const hr::RenderOptions& opt, const hr::Frame& ref,
+                 int first, const Options& o, hr::Frame& f, double& e) {
+  for (int n = first;; n *= 2) {
+    hr::RenderOptions rm = opt;
+    rm.method = "raymarch:" + std::to_string(n);
+    f = hr::render(scene, rm);
+    e = image_error(f, ref);
+    if (e < o.target || 2 * n > o.max_steps) return n;
+  }
+}
+
 int run(const Options& o) {
   std::printf("%-12s %9s %12s %12s %14s %10s %12s %8s\n", "scene", "size", "closed-form", "no shadows",
               "raymarch:N", "time", "image error", "ratio");
   for (const std::string& path : o.scenes) {
-    hr::Scene scene = hr::load_scene(path);
-    scene.camera.width = std::max(1, static_cast<int>(std::lround(scene.camera.width * o.scale)));
-    scene.camera.height = std::max(1, static_cast<int>(std::lround(scene.camera.height * o.scale)));
+    const hr::Scene base = hr::load_scene(path);
+    const hr::Scene scene = scaled(base, o.scale);
     const std::string name = std::filesystem::path(path).stem().string();
     hr::RenderOptions opt;
     opt.threads = o.threads;
     opt.shadows = "exact";
+    int first = 4;
+    std::string searched;
+    if (o.search_scale > 0 && o.search_scale != o.scale) {
+      // Find N on a small image first; the full-size search starts there.
+      const hr::Scene small = scaled(base, o.search_scale);
+      const hr::Frame small_ref = hr::render(small, opt);
+      hr::Frame f;
+      double e = 0;
+      first = search_steps(small, opt, small_ref, 4, o, f, e);
+      searched = " (N from a " + std::to_string(small.camera.width) + "x" +
+                 std::to_string(small.camera.height) + " search)";
+    }
     const hr::Frame ref = hr::render(scene, opt);
     hr::RenderOptions none = opt;
     none.shadows = "none";
     const hr::Frame unshadowed = hr::render(scene, none);
     const std::string size = std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height);
-    bool met = false;
-    for (int n = 4; n <= o.max_steps; n *= 2) {
+    hr::Frame f;
+    double e = 0;
+    int n = search_steps(scene, opt, ref, first, o, f, e);
+    bool met = e < o.target;
+    // N from the small search met the target at once: check that half of it does not.
+    while (met && n == first && n > 4) {
       hr::RenderOptions rm = opt;
-      rm.method = "raymarch:" + std::to_string(n);
-      const hr::Frame f = hr::render(scene, rm);
-      const double e = image_error(f, ref);
-      met = e < o.target;
-      if (met || 2 * n > o.max_steps) {
-        std::printf("%-12s %9s %10.2f s %10.2f s %14s %8.2f s %12.2e %7.1fx%s\n", name.c_str(), size.c_str(),
-                    ref.seconds, unshadowed.seconds, rm.method.c_str(), f.seconds, e, f.seconds / ref.seconds,
-                    met ? "" : " (target not met)");
-        break;
-      }
+      rm.method = "raymarch:" + std::to_string(n / 2);
+      hr::Frame half = hr::render(scene, rm);
+      const double eh = image_error(half, ref);
+      if (!(eh < o.target)) break;
+      n /= 2;
+      first = n;
+      f = std::move(half);
+      e = eh;
     }
+    const std::string method = "raymarch:" + std::to_string(n);
+    std::printf("%-12s %9s %10.2f s %10.2f s %14s %8.2f s %12.2e %7.1fx%s%s\n", name.c_str(), size.c_str(),
+                ref.seconds, unshadowed.seconds, method.c_str(), f.seconds, e, f.seconds / ref.seconds,
+                met ? "" : " (target not met)", searched.c_str());
     std::fflush(stdout);
   }
   return haze::cli::exit_ok;
@@ -92,6 +134,9 @@ haze::cli::NestedRegistration reg{
       sub.add_option("--target", o->target, "image error raymarch must reach (default 1e-4)")
           ->check(CLI::PositiveNumber);
       sub.add_option("--max-steps", o->max_steps, "largest N tried (default 4096)")->check(CLI::Range(4, 1 << 20));
+      sub.add_option("--search-scale", o->search_scale,
+                     "search N at this scale first, then confirm (and raise) it at --scale")
+          ->check(CLI::Range(0.01, 4.0));
       return [o] { return run(*o); };
     }};
 
