@@ -7,7 +7,9 @@
 // Primary rays: the camera rays of 4×4 pixel blocks, as single rtcIntersect1 calls and as one
 // rtcIntersect16 packet per block. Shadow rays: from each light to the primary hit points of
 // the block (occluded1 against occluded16). Shadow-volume queries: exact lit intervals of the
-// block's rays (one enumeration ray each plus the pieces' shadow rays). One thread; each kind
+// block's rays, one by one (an enumeration ray each plus the pieces' shadow rays) and as the
+// renderer does them (ShadowMethod::lit_intervals_packet: one enumeration packet, the pieces'
+// shadow rays in packets across the rays). One thread; each kind
 // repeated until --seconds (default 0.5) have elapsed; the two forms are checked to agree.
 #include <chrono>
 #include <cmath>
@@ -99,7 +101,32 @@ int run(const Options& o) {
         sink = sink + static_cast<double>(out.size());
       }
     }, n, o.seconds);
-    std::printf("exact shadows L%zu  %7.1f ns per (ray, light) query\n", l, te);
+    // The renderer's form: the block's 16 rays at once (one enumeration packet, the pieces'
+    // shadow rays in packets across the rays).
+    std::vector<std::vector<hs::Interval>> outs(16);
+    std::vector<hs::Interval>* out_ptrs[16];
+    for (int k = 0; k < 16; ++k) out_ptrs[k] = &outs[k];
+    std::vector<double> t_max(n);
+    for (std::size_t i = 0; i < n; ++i) t_max[i] = single[i].t;
+    const double tp = ns_per_ray([&] {
+      for (std::size_t i = 0; i < n; i += 16) {
+        exact->lit_intervals_packet(&rays[i], &t_max[i], 16, light, out_ptrs);
+        sink = sink + static_cast<double>(outs[0].size());
+      }
+    }, n, o.seconds);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < n; i += 16) {
+      exact->lit_intervals_packet(&rays[i], &t_max[i], 16, light, out_ptrs);
+      for (int k = 0; k < 16; ++k) {
+        exact->lit_intervals(rays[i + k], light, t_max[i + k], out);
+        bool same = out.size() == outs[k].size();
+        for (std::size_t j = 0; same && j < out.size(); ++j)
+          same = out[j].t0 == outs[k][j].t0 && out[j].t1 == outs[k][j].t1;
+        differ += !same;
+      }
+    }
+    std::printf("exact shadows L%zu  single %7.1f ns/query  packet of 16 %7.1f ns/query  packet speed-up %.2fx (%zu differ)\n",
+                l, te, tp, te / tp, differ);
   }
   return haze::cli::exit_ok;
 }

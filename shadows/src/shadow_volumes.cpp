@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <unordered_map>
 
 namespace haze::shadows {
@@ -220,20 +221,15 @@ void ShadowVolumes::lit_intervals_packet(const Ray* rays, const double* t_max, i
   }
   if (any1) m_far_quads.all_crossings_packet(rays, t_lo, t_hi, n, lanes);
   if (any2) m_far_quads.all_crossings_packet(rays, t_lo2, t_hi2, n, lanes);
-  for (int i = 0; i < n; ++i) {
-    outs[i]->clear();
-    if (t_max[i] > 0) classify(rays[i], t_max[i], scratch[i], near_count[i], *outs[i]);
-  }
+  classify_packet(rays, t_max, n, scratch, near_count, outs);
 }
 
-void ShadowVolumes::classify(const Ray& ray, double t_max,
-                             const std::vector<RayScene::Crossing>& scratch,
-                             std::size_t near_count, std::vector<Interval>& out) const {
-  out.clear();
-  std::vector<double>& bounds = thread_local_bounds();
+void ShadowVolumes::boundaries(const Ray& ray, double t_max,
+                               const std::vector<RayScene::Crossing>& crossings,
+                               std::size_t near_count, std::vector<double>& bounds) const {
   bounds.assign(1, 0.0);
-  for (std::size_t ci = 0; ci < scratch.size(); ++ci) {
-    const auto& c = scratch[ci];
+  for (std::size_t ci = 0; ci < crossings.size(); ++ci) {
+    const auto& c = crossings[ci];
     const Edge& e = m_edges[ci < near_count ? c.triangle / 2 : c.triangle / (2 * (shells - 1))];
     const double along = dot(ray.dir, e.normal);
     double t = c.t;
@@ -243,37 +239,105 @@ void ShadowVolumes::classify(const Ray& ray, double t_max,
   std::sort(bounds.begin() + 1, bounds.end());
   bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
   bounds.push_back(t_max);
-  // The pieces [b_i, b_{i+1}], one shadow ray each.
+}
+
+void ShadowVolumes::probe(const Ray& ray, double t0, double t1, Vec3& dir, double& t_far) const {
+  if (std::isinf(t1)) {
+    // [t0, ∞): the limit of the light→x(t) direction is the ray's own direction.
+    dir = ray.dir;
+    t_far = std::numeric_limits<double>::infinity();
+    return;
+  }
+  const Vec3 q = ray.origin + (t0 + probe_fraction * (t1 - t0)) * ray.dir - m_light;
+  const double d = length(q);
+  dir = d > 0 ? (1.0 / d) * q : ray.dir;
+  t_far = d > 0 ? d * (1 - shadow_ray_margin) : 0.0;
+}
+
+namespace {
+// A growable bool array (std::vector<bool> has no bool* to hand to occluded_packet).
+struct Flags {
+  std::unique_ptr<bool[]> data;
+  std::size_t capacity = 0;
+  bool* get(std::size_t n) {
+    if (n > capacity) {
+      capacity = std::max(n, 2 * capacity);
+      data = std::make_unique<bool[]>(capacity);
+    }
+    return data.get();
+  }
+};
+
+// Appends the lit pieces [bounds[j], bounds[j+1]] (blocked[j] false) to out, merging touching ones.
+void append_lit(const std::vector<double>& bounds, const bool* blocked, std::vector<Interval>& out) {
+  for (std::size_t j = 0; j + 1 < bounds.size(); ++j) {
+    if (blocked[j]) continue;
+    const double t0 = bounds[j], t1 = bounds[j + 1];
+    if (!out.empty() && out.back().t1 == t0)
+      out.back().t1 = t1;
+    else if (t1 > t0)
+      out.push_back({t0, t1});
+  }
+}
+}  // namespace
+
+void ShadowVolumes::classify(const Ray& ray, double t_max,
+                             const std::vector<RayScene::Crossing>& crossings,
+                             std::size_t near_count, std::vector<Interval>& out) const {
+  out.clear();
+  std::vector<double>& bounds = thread_local_bounds();
+  boundaries(ray, t_max, crossings, near_count, bounds);
+  // The pieces [b_i, b_{i+1}], one shadow ray each, up to 16 per packet.
   const std::size_t pieces = bounds.size() - 1;
+  thread_local Flags flags;
+  bool* blocked = flags.get(pieces);
   constexpr int packet = RayScene::packet_size;
   Vec3 dirs[packet];
   double t_far[packet];
-  bool blocked[packet];
   for (std::size_t base = 0; base < pieces; base += packet) {
     const int n = static_cast<int>(std::min<std::size_t>(packet, pieces - base));
-    for (int j = 0; j < n; ++j) {
-      const double t0 = bounds[base + j], t1 = bounds[base + j + 1];
-      if (std::isinf(t1)) {
-        // [t0, ∞): the limit of the light→x(t) direction is the ray's own direction.
-        dirs[j] = ray.dir;
-        t_far[j] = std::numeric_limits<double>::infinity();
-        continue;
-      }
-      const Vec3 q = ray.origin + (t0 + probe_fraction * (t1 - t0)) * ray.dir - m_light;
-      const double d = length(q);
-      dirs[j] = d > 0 ? (1.0 / d) * q : ray.dir;
-      t_far[j] = d > 0 ? d * (1 - shadow_ray_margin) : 0.0;
-    }
-    m_scene.occluded_packet(m_light, dirs, t_far, n, blocked);
-    for (int j = 0; j < n; ++j) {
-      if (blocked[j]) continue;
-      const double t0 = bounds[base + j], t1 = bounds[base + j + 1];
-      if (!out.empty() && out.back().t1 == t0)
-        out.back().t1 = t1;
-      else if (t1 > t0)
-        out.push_back({t0, t1});
-    }
+    for (int j = 0; j < n; ++j) probe(ray, bounds[base + j], bounds[base + j + 1], dirs[j], t_far[j]);
+    m_scene.occluded_packet(m_light, dirs, t_far, n, blocked + base);
   }
+  append_lit(bounds, blocked, out);
+}
+
+void ShadowVolumes::classify_packet(const Ray* rays, const double* t_max, int n,
+                                    std::vector<RayScene::Crossing>* crossings,
+                                    const std::size_t* near_count,
+                                    std::vector<Interval>* const* outs) const {
+  // Every ray's pieces, then their shadow rays (all from the light) in packets of 16 across
+  // the rays, then each ray's lit intervals.
+  constexpr int packet = RayScene::packet_size;
+  thread_local std::vector<double> bounds[packet];
+  thread_local std::vector<Vec3> dirs;
+  thread_local std::vector<double> t_far;
+  thread_local Flags flags;
+  std::size_t first[packet + 1];
+  std::size_t total = 0;
+  for (int i = 0; i < n; ++i) {
+    first[i] = total;
+    outs[i]->clear();
+    if (!(t_max[i] > 0)) {
+      bounds[i].clear();
+      continue;
+    }
+    boundaries(rays[i], t_max[i], crossings[i], near_count[i], bounds[i]);
+    total += bounds[i].size() - 1;
+  }
+  first[n] = total;
+  dirs.resize(total);
+  t_far.resize(total);
+  bool* blocked = flags.get(total);
+  for (int i = 0; i < n; ++i)
+    for (std::size_t j = 0; j + 1 < bounds[i].size(); ++j)
+      probe(rays[i], bounds[i][j], bounds[i][j + 1], dirs[first[i] + j], t_far[first[i] + j]);
+  for (std::size_t base = 0; base < total; base += packet) {
+    const int m = static_cast<int>(std::min<std::size_t>(packet, total - base));
+    m_scene.occluded_packet(m_light, dirs.data() + base, t_far.data() + base, m, blocked + base);
+  }
+  for (int i = 0; i < n; ++i)
+    if (!bounds[i].empty()) append_lit(bounds[i], blocked + first[i], *outs[i]);
 }
 
 }  // namespace haze::shadows

@@ -69,6 +69,15 @@ class ShadowVolumes {
   // between them and one shadow ray each: the lit intervals into `out`.
   void classify(const Ray& ray, double t_max, const std::vector<RayScene::Crossing>& crossings,
                 std::size_t near_count, std::vector<Interval>& out) const;
+  // classify() for the rays of a packet, their shadow rays traced 16 at a time across rays.
+  void classify_packet(const Ray* rays, const double* t_max, int n,
+                       std::vector<RayScene::Crossing>* crossings, const std::size_t* near_count,
+                       std::vector<Interval>* const* outs) const;
+  // The sorted boundaries 0 = b_0 < ... < b_m = t_max of a ray from its crossings.
+  void boundaries(const Ray& ray, double t_max, const std::vector<RayScene::Crossing>& crossings,
+                  std::size_t near_count, std::vector<double>& bounds) const;
+  // The shadow ray that decides the piece [t0, t1]: direction from the light and length.
+  void probe(const Ray& ray, double t0, double t1, Vec3& dir, double& t_far) const;
   struct Edge {
     Vec3 a, b;       // the edge's end points (double precision, as in the mesh)
     Vec3 normal;     // (a - light) × (b - light): the plane through the light and the edge
