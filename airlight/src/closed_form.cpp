@@ -34,7 +34,10 @@ using cplx = std::complex<double>;
 
 namespace {
 
-// In-place radix-2 FFT, a_k ← Σ_j a_j e^{-2πi jk/M}, with roots[r] = e^{-2πi r/M}.
+// In-place radix-2 FFT, a_k ← Σ_j a_j e^{-2πi jk/M}, with roots[r] = e^{-2πi r/M}. The
+// butterflies work on the real and imaginary parts as doubles: the same operations as
+// std::complex's (products ac - bd, ad + bc), but without its pair of scalar stores and
+// vector reload per product, which stalled store forwarding (~60% of prepare() at order 128).
 void fft(std::vector<cplx>& a, const std::vector<cplx>& roots) {
   const std::size_t m = a.size();
   for (std::size_t i = 1, j = 0; i < m; ++i) {  // bit reversal
@@ -43,13 +46,21 @@ void fft(std::vector<cplx>& a, const std::vector<cplx>& roots) {
     j ^= bit;
     if (i < j) std::swap(a[i], a[j]);
   }
+  double* x = reinterpret_cast<double*>(a.data());  // interleaved re, im
+  const double* w = reinterpret_cast<const double*>(roots.data());
   for (std::size_t len = 2; len <= m; len <<= 1) {
     const std::size_t step = m / len, half = len / 2;
     for (std::size_t i = 0; i < m; i += len)
       for (std::size_t j = 0; j < half; ++j) {
-        const cplx u = a[i + j], v = a[i + j + half] * roots[j * step];
-        a[i + j] = u + v;
-        a[i + j + half] = u - v;
+        double* p = x + 2 * (i + j);
+        double* q = x + 2 * (i + j + half);
+        const double wr = w[2 * j * step], wi = w[2 * j * step + 1];
+        const double vr = q[0] * wr - q[1] * wi, vi = q[0] * wi + q[1] * wr;
+        const double ur = p[0], ui = p[1];
+        p[0] = ur + vr;
+        p[1] = ui + vi;
+        q[0] = ur - vr;
+        q[1] = ui - vi;
       }
   }
 }
@@ -112,23 +123,38 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
   }
   trig_coefficients(distribution, geometry.d_el, geometry.d_c, m_light_trig, m_samples_x,
                     m_samples_f, m_light_roots);
-  // γ = φ * δ over k = -N..N; only k ≥ 0 is stored (γ_{-k} = conj γ_k).
+  // γ = φ * δ over k = -N..N; only k ≥ 0 is stored (γ_{-k} = conj γ_k). δ over -N_D..N_D in
+  // split real and imaginary parts, so the inner loop is a plain sweep over k (the terms of
+  // each γ_k are added in the same order, i ascending, as a double loop over i and j would).
   const int np = static_cast<int>(m_phase_trig.size()) - 1;
   const int nd = static_cast<int>(m_light_trig.size()) - 1;
-  auto phi = [&](int k) { return k >= 0 ? m_phase_trig[k] : std::conj(m_phase_trig[-k]); };
-  auto del = [&](int k) { return k >= 0 ? m_light_trig[k] : std::conj(m_light_trig[-k]); };
-  m_gamma.assign(np + nd + 1, cplx(0, 0));
-  for (int i = -np; i <= np; ++i)
-    for (int j = -nd; j <= nd; ++j)
-      if (i + j >= 0) m_gamma[i + j] += phi(i) * del(j);
+  m_delta_re.resize(2 * nd + 1);
+  m_delta_im.resize(2 * nd + 1);
+  for (int j = 0; j <= nd; ++j) {
+    m_delta_re[nd + j] = m_delta_re[nd - j] = m_light_trig[j].real();
+    m_delta_im[nd + j] = m_light_trig[j].imag();
+    m_delta_im[nd - j] = -m_light_trig[j].imag();
+  }
+  const int n = np + nd;
+  m_gamma_re.assign(n + 1, 0.0);
+  m_gamma_im.assign(n + 1, 0.0);
+  for (int i = -np; i <= np; ++i) {
+    const cplx p = i >= 0 ? m_phase_trig[i] : std::conj(m_phase_trig[-i]);
+    const double pr = p.real(), pi = p.imag();
+    const int k0 = std::max(0, i - nd), k1 = std::min(n, i + nd);  // |k - i| ≤ N_D, 0 ≤ k ≤ N
+    double* __restrict gr = m_gamma_re.data();
+    double* __restrict gi = m_gamma_im.data();
+    const double* __restrict dr = m_delta_re.data() + nd - i;  // dr[k] = Re δ_{k-i}
+    const double* __restrict di = m_delta_im.data() + nd - i;
+    for (int k = k0; k <= k1; ++k) {
+      gr[k] += pr * dr[k] - pi * di[k];
+      gi[k] += pr * di[k] + pi * dr[k];
+    }
+  }
+  m_gamma.resize(n + 1);
+  for (int k = 0; k <= n; ++k) m_gamma[k] = cplx(m_gamma_re[k], m_gamma_im[k]);
   m_workspace.forget_gamma();  // the per-H adjoint solutions belong to the old γ
   m_moments.resize(m_gamma.size());
-  m_gamma_re.resize(m_gamma.size());
-  m_gamma_im.resize(m_gamma.size());
-  for (std::size_t k = 0; k < m_gamma.size(); ++k) {
-    m_gamma_re[k] = m_gamma[k].real();
-    m_gamma_im[k] = m_gamma[k].imag();
-  }
   m_batch_ray = {geometry.h, geometry.x_h, geometry.x_h_lo, std::log(geometry.h), total_order(),
                  m_gamma_re.data(), m_gamma_im.data()};
 }

@@ -22,6 +22,36 @@ void LegendreSeriesBatch(const double* HWY_RESTRICT c, int order, const double* 
   const hn::ScalableTag<double> d;
   const size_t lanes = hn::Lanes(d);
   size_t i = 0;
+  // Four vectors per pass: each step of the recurrence depends on the previous one (two
+  // dependent multiply-adds), so one vector at a time leaves the FMA pipes mostly idle. The
+  // arithmetic per lane is unchanged (same bits).
+  for (; i + 4 * lanes <= count; i += 4 * lanes) {
+    const auto x0 = hn::LoadU(d, x + i), x1 = hn::LoadU(d, x + i + lanes);
+    const auto x2 = hn::LoadU(d, x + i + 2 * lanes), x3 = hn::LoadU(d, x + i + 3 * lanes);
+    auto p0 = hn::Zero(d), p1 = hn::Zero(d), p2 = hn::Zero(d), p3 = hn::Zero(d);
+    auto q0 = hn::Zero(d), q1 = hn::Zero(d), q2 = hn::Zero(d), q3 = hn::Zero(d);
+    for (int k = order; k >= 0; --k) {
+      const auto alpha = hn::Set(d, alpha_tab[k]);
+      const auto beta = hn::Set(d, beta_tab[k]);
+      const auto ck = hn::Set(d, c[k]);
+      const auto n0 = hn::MulAdd(hn::Mul(alpha, x0), p0, hn::MulAdd(beta, q0, ck));
+      const auto n1 = hn::MulAdd(hn::Mul(alpha, x1), p1, hn::MulAdd(beta, q1, ck));
+      const auto n2 = hn::MulAdd(hn::Mul(alpha, x2), p2, hn::MulAdd(beta, q2, ck));
+      const auto n3 = hn::MulAdd(hn::Mul(alpha, x3), p3, hn::MulAdd(beta, q3, ck));
+      q0 = p0;
+      q1 = p1;
+      q2 = p2;
+      q3 = p3;
+      p0 = n0;
+      p1 = n1;
+      p2 = n2;
+      p3 = n3;
+    }
+    hn::StoreU(p0, d, out + i);
+    hn::StoreU(p1, d, out + i + lanes);
+    hn::StoreU(p2, d, out + i + 2 * lanes);
+    hn::StoreU(p3, d, out + i + 3 * lanes);
+  }
   for (; i + lanes <= count; i += lanes) {
     const auto xv = hn::LoadU(d, x + i);
     auto b1 = hn::Zero(d);

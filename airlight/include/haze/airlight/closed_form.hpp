@@ -49,6 +49,7 @@ class ClosedFormMethod final : public SegmentMethod {
   std::vector<std::complex<double>> m_phase_roots, m_light_roots;  // DFT unit roots
   MomentWorkspace m_workspace;
   std::vector<double> m_gamma_re, m_gamma_im;  // γ_k split for the batched kernels
+  std::vector<double> m_delta_re, m_delta_im;  // D's coefficients over k = -N_D..N_D
   BatchRay m_batch_ray;
   BatchScratch m_batch_scratch;
   std::vector<unsigned char> m_lane_scalar;
