@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "haze/airlight/closed_form.hpp"
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
 
@@ -146,6 +147,69 @@ TEST(Segments, ClosedFormHighOrder) {
   for (const auto& [order, w] : st.worst_by_order) worst = std::max(worst, w);
   std::printf("  closed-form, orders 32..163: worst mixed error %.2e over %zu segments\n", worst,
               table.size());
+}
+
+// The per-H cache of ClosedFormMethod::evaluate (trig_moment_sum: Olver's adjoint solution
+// z = T^{-T} γ, kept per H for the γ of the last prepare()). Each reference segment is cut into
+// four lit intervals, evaluated in three extinctions (the reference's and two others, as the
+// renderer's colour channels) in an interleaved order that reuses and evicts cache entries;
+// then the reference segment itself. Checks: every interval equals a fresh method's value
+// (no cache) to rounding; the four intervals at the reference's σt add up to the reference
+// (mixed error as the other tests); a prepare() with another light on the same geometry (the
+// same H) does not reuse the old light's solution.
+TEST(Segments, ClosedFormCachedIntervalsMatchFreshAndReference) {
+  for (const char* name : {"segments_high_order.jsonl", "segments.jsonl"}) {
+    const auto table = load(name);
+    ASSERT_GT(table.size(), 100u);
+    const bool high = std::string(name) == "segments_high_order.jsonl";
+    al::ClosedFormMethod cached;
+    int olver_hits = 0;
+    double worst_fresh = 0, worst_ref = 0;
+    for (std::size_t r = 0; r < table.size(); ++r) {
+      const Segment& s = table[r];
+      if (!(s.sigma_s + s.sigma_a > 0)) continue;
+      const auto g = al::ray_light_geometry(s.eye, s.dir, s.light, s.axis);
+      const double st = s.sigma_s + s.sigma_a;
+      const double sig[3] = {st, 0.7 * st, 1.9 * st};
+      const double len = std::isinf(s.t1) ? 4.0 : s.t1 - s.t0;
+      const double cut[5] = {s.t0, s.t0 + 0.1 * len, s.t0 + 0.45 * len, s.t0 + 0.8 * len, s.t1};
+      // A different light of the same order first (same geometry, hence the same H and N),
+      // so that the real one must replace its γ.
+      std::vector<double> decoy(s.distribution.order() + 1);
+      for (std::size_t n = 0; n < decoy.size(); ++n) decoy[n] = 1.0 / (n + 1);
+      cached.prepare(g, s.phase, al::distribution::legendre(decoy));
+      for (double x : sig) (void)cached.evaluate(x, s.t0, s.t1);
+      cached.prepare(g, s.phase, s.distribution);
+      double parts[4] = {0, 0, 0, 0};
+      for (int pass = 0; pass < 2; ++pass)
+        for (int i = 0; i < 4; ++i)
+          for (int c = 0; c < 3; ++c) {
+            const int j = pass == 0 ? i : 3 - i;  // forwards, then backwards
+            const int ch = (c + i + pass) % 3;
+            const double v = cached.evaluate(sig[ch], cut[j], cut[j + 1]);
+            if (cached.last_route() == al::MomentRoute::olver && pass == 1) ++olver_hits;
+            al::ClosedFormMethod fresh;
+            fresh.prepare(g, s.phase, s.distribution);
+            const double f = fresh.evaluate(sig[ch], cut[j], cut[j + 1]);
+            // Both paths run the same arithmetic, so they agree exactly; allow rounding.
+            const double scale = std::abs(f) + 1e-300;
+            const double d = v == f ? 0.0 : std::abs(v - f) / scale;
+            worst_fresh = std::max(worst_fresh, d);
+            EXPECT_LE(d, 1e-14) << s.id << " interval " << j << " sigma_t " << sig[ch];
+            if (ch == 0 && pass == 1) parts[j] = v;
+          }
+      const double whole = s.sigma_s * s.intensity * cached.evaluate(st, s.t0, s.t1);
+      const double sum = s.sigma_s * s.intensity * (parts[0] + parts[1] + parts[2] + parts[3]);
+      for (double L : {whole, sum}) {
+        const double err = L == s.ref ? 0.0 : std::abs(L - s.ref) / (std::abs(s.ref) + 1e-3 * s.bound);
+        worst_ref = std::max(worst_ref, err);
+        EXPECT_LE(err, high ? 1e-9 : (s.order <= 12 ? 1e-12 : 1e-10)) << s.id << " L " << L << " ref " << s.ref;
+      }
+    }
+    std::printf("  %s: cached vs fresh worst %.2e, cached whole and sum of 4 intervals vs mpmath worst %.2e, "
+                "%d cached Olver intervals\n", name, worst_fresh, worst_ref, olver_hits);
+    EXPECT_GT(olver_hits, 50);
+  }
 }
 
 // σt = 0 exactly (the table sets σa = -σs to reach it through the same schema): the analytic
