@@ -41,6 +41,7 @@
 
 #include "haze/airlight/expint.hpp"
 #include "haze/airlight/numerical.hpp"
+#include "haze/airlight/simd.hpp"
 
 namespace haze::airlight {
 namespace {
@@ -234,44 +235,62 @@ void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma, MomentWorkspace
   double sensitivity2 = 1;
   std::size_t k = 1;
   constexpr std::size_t k_limit = 1 << 20;
+  // Complex arithmetic on split doubles (the same operations as std::complex's, kept in
+  // registers: std::complex's products went through the stack, stalling store forwarding).
+  double cr = 0, ci = 0;  // c'_{k-1}
   for (;; ++k) {
     if (k + 1 >= cp.size()) {
       cp.resize(2 * cp.size());
       im.resize(2 * im.size());
     }
     const double kd = static_cast<double>(k);
-    const cplx bcoef = -2.0 * cplx(-H, kd);
+    // m_k = b_k - a_k c'_{k-1}, b_k = (2H, -2k), a_k = -(k - 1).
     const double ak = -(kd - 1);
-    const cplx m = k == 1 ? bcoef : bcoef - ak * cp[k - 1];
-    const cplx inv_m = reciprocal(m);
-    im[k] = inv_m;
-    cp[k] = (kd + 1) * inv_m;
+    const double mr = k == 1 ? 2 * H : 2 * H - ak * cr, mi = k == 1 ? -2 * kd : -2 * kd - ak * ci;
+    const double s = 1 / (mr * mr + mi * mi);
+    const double ir = mr * s, ii = -mi * s;
+    im[k] = cplx(ir, ii);
+    cr = (kd + 1) * ir;
+    ci = (kd + 1) * ii;
+    cp[k] = cplx(cr, ci);
     if (k >= n) {
-      sensitivity2 *= std::norm(cp[k]);
+      sensitivity2 *= cr * cr + ci * ci;
       if (sensitivity2 < kOlverSensitivity * kOlverSensitivity || k >= k_limit) break;
     }
   }
   const std::size_t K = k;
   e.z.resize(K + 1);
-  // y into z, then z in place.
-  cplx y = 0;
+  // y into z (y_k = g_k - c'_{k-1} y_{k-1}), then z in place (z_k = (y_k + k z_{k+1}) / m_k,
+  // a_{k+1} = -k, z_{K+1} = 0).
+  double yr = 0, yi = 0;
   for (std::size_t j = 1; j <= K; ++j) {
-    const cplx g = j <= n ? gamma[j] : cplx(0, 0);
-    y = j == 1 ? g : g - cp[j - 1] * y;
-    e.z[j] = y;
+    const double gr = j <= n ? gamma[j].real() : 0.0, gi = j <= n ? gamma[j].imag() : 0.0;
+    if (j == 1) {
+      yr = gr;
+      yi = gi;
+    } else {
+      const double pr = cp[j - 1].real(), pi = cp[j - 1].imag();
+      const double tr = pr * yr - pi * yi, ti = pr * yi + pi * yr;
+      yr = gr - tr;
+      yi = gi - ti;
+    }
+    e.z[j] = cplx(yr, yi);
   }
-  cplx znext = 0;
+  double zr = 0, zi = 0;
   for (std::size_t j = K; j >= 1; --j) {
-    // a_{j+1} = -j; z_{K+1} = 0.
-    const cplx zj = (e.z[j] + static_cast<double>(j) * znext) * im[j];
-    e.z[j] = zj;
-    znext = zj;
+    const double jd = static_cast<double>(j);
+    const double ur = e.z[j].real() + jd * zr, ui = e.z[j].imag() + jd * zi;
+    const double mr = im[j].real(), mi = im[j].imag();
+    zr = ur * mr - ui * mi;
+    zi = ur * mi + ui * mr;
+    e.z[j] = cplx(zr, zi);
   }
   e.K = K;
-  // Blocked, transposed copy for block_sums: B ≈ √K, wr[r·J + j] = Re z_{jB+r+1}.
+  // Blocked, transposed copy for block_sums: B ≈ √K, J ≥ K/B a multiple of 8 (whole SIMD
+  // vectors; the extra blocks are zero), wr[r·J + j] = Re z_{jB+r+1}.
   std::size_t B = 8;
   while (B * B < K) B += 4;
-  const std::size_t J = (K + B - 1) / B;
+  const std::size_t J = ((K + B - 1) / B + 7) / 8 * 8;
   e.block = B;
   e.blocks = J;
   e.wr.assign(B * J, 0.0);
@@ -297,43 +316,34 @@ inline cplx power(cplx x, std::size_t p) {
 
 // Σ_{k=1}^{K} z_k x^k at the two ends x = xa, xb, blocked: with w_i = z_{i+1} and blocks of
 // B coefficients, Σ_k z_k x^k = x Σ_j q_j X^j, X = x^B, q_j = Σ_{r<B} w_{jB+r} x^r. The J
-// block polynomials run as independent Horner chains across j (vectorisable, no latency
-// chain of length K), X comes from long double powering and the outer Horner in X (J steps)
-// runs in long double, so a chain of roundings is ~B + J long instead of K: measured on the
-// high-order table this halves the worst error of a plain double Horner over K.
+// block polynomials run as independent Horner chains across j (SIMD lanes, simd.hpp; no
+// latency chain of length K), X comes from long double powering and the outer Horner in X
+// (J steps) runs in long double, so a chain of roundings is ~B + J long instead of K:
+// measured on the high-order table this halves the worst error of a plain double Horner.
 void block_sums(const OlverAdjoint& e, cplx xa, cplx xb, std::vector<double>& scratch, cplx& pa,
                 cplx& pb) {
   const std::size_t B = e.block, J = e.blocks;
   scratch.resize(4 * J);
-  double* __restrict qar = scratch.data();
-  double* __restrict qai = qar + J;
-  double* __restrict qbr = qai + J;
-  double* __restrict qbi = qbr + J;
-  for (std::size_t j = 0; j < J; ++j) qar[j] = qai[j] = qbr[j] = qbi[j] = 0;
-  const double ar = xa.real(), ai = xa.imag(), br = xb.real(), bi = xb.imag();
-  for (std::size_t r = B; r-- > 0;) {
-    const double* __restrict wr = e.wr.data() + r * J;
-    const double* __restrict wi = e.wi.data() + r * J;
-    for (std::size_t j = 0; j < J; ++j) {
-      const double tar = qar[j] * ar - qai[j] * ai + wr[j];
-      const double tai = qar[j] * ai + qai[j] * ar + wi[j];
-      const double tbr = qbr[j] * br - qbi[j] * bi + wr[j];
-      const double tbi = qbr[j] * bi + qbi[j] * br + wi[j];
-      qar[j] = tar;
-      qai[j] = tai;
-      qbr[j] = tbr;
-      qbi[j] = tbi;
-    }
-  }
-  using lcplx = std::complex<long double>;
-  const lcplx Xa(power(xa, B)), Xb(power(xb, B));
-  lcplx sa = 0, sb = 0;
+  block_polynomials_2(e.wr.data(), e.wi.data(), B, J, xa, xb, scratch.data());
+  const double* qar = scratch.data();
+  const double* qai = qar + J;
+  const double* qbr = qai + J;
+  const double* qbi = qbr + J;
+  // Outer Horner in long double on split parts (no library NaN recovery in the products).
+  const cplx Xa = power(xa, B), Xb = power(xb, B);
+  const long double xar = Xa.real(), xai = Xa.imag(), xbr = Xb.real(), xbi = Xb.imag();
+  long double sar = 0, sai = 0, sbr = 0, sbi = 0;
   for (std::size_t j = J; j-- > 0;) {
-    sa = sa * Xa + lcplx(qar[j], qai[j]);
-    sb = sb * Xb + lcplx(qbr[j], qbi[j]);
+    const long double tar = sar * xar - sai * xai + qar[j], tai = sar * xai + sai * xar + qai[j];
+    const long double tbr = sbr * xbr - sbi * xbi + qbr[j], tbi = sbr * xbi + sbi * xbr + qbi[j];
+    sar = tar;
+    sai = tai;
+    sbr = tbr;
+    sbi = tbi;
   }
-  pa = cplx(sa * lcplx(xa));
-  pb = cplx(sb * lcplx(xb));
+  const long double ar = xa.real(), ai = xa.imag(), br = xb.real(), bi = xb.imag();
+  pa = cplx(static_cast<double>(sar * ar - sai * ai), static_cast<double>(sar * ai + sai * ar));
+  pb = cplx(static_cast<double>(sbr * br - sbi * bi), static_cast<double>(sbr * bi + sbi * br));
 }
 
 // trig_moments, and with non-empty gamma trig_moment_sum's Olver route: there *olver_sum

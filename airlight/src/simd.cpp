@@ -76,6 +76,52 @@ void LegendreSeriesBatch(const double* HWY_RESTRICT c, int order, const double* 
   }
 }
 
+// Block polynomials at two points (see block_polynomials_2 in simd.hpp): for each column j,
+// q_j(x) = Σ_{r<B} w[r·J + j] x^r by Horner over r, at x = a and x = b, the columns in SIMD
+// lanes (independent chains; the accumulators stay in registers over r).
+void BlockPolynomials2(const double* HWY_RESTRICT wr, const double* HWY_RESTRICT wi, size_t B, size_t J,
+                       double ar, double ai, double br, double bi, double* HWY_RESTRICT q) {
+  const hn::ScalableTag<double> d;
+  const size_t lanes = hn::Lanes(d);
+  const auto var = hn::Set(d, ar), vai = hn::Set(d, ai), vbr = hn::Set(d, br), vbi = hn::Set(d, bi);
+  size_t j = 0;
+  for (; j + lanes <= J; j += lanes) {
+    auto pr = hn::Zero(d), pi = hn::Zero(d), qr = hn::Zero(d), qi = hn::Zero(d);
+    for (size_t r = B; r-- > 0;) {
+      const auto cr = hn::LoadU(d, wr + r * J + j), ci = hn::LoadU(d, wi + r * J + j);
+      // (p·a + c): re = p_r a_r - p_i a_i + c_r, im = p_r a_i + p_i a_r + c_i.
+      const auto npr = hn::MulAdd(pr, var, hn::NegMulAdd(pi, vai, cr));
+      const auto npi = hn::MulAdd(pr, vai, hn::MulAdd(pi, var, ci));
+      const auto nqr = hn::MulAdd(qr, vbr, hn::NegMulAdd(qi, vbi, cr));
+      const auto nqi = hn::MulAdd(qr, vbi, hn::MulAdd(qi, vbr, ci));
+      pr = npr;
+      pi = npi;
+      qr = nqr;
+      qi = nqi;
+    }
+    hn::StoreU(pr, d, q + j);
+    hn::StoreU(pi, d, q + J + j);
+    hn::StoreU(qr, d, q + 2 * J + j);
+    hn::StoreU(qi, d, q + 3 * J + j);
+  }
+  for (; j < J; ++j) {
+    double pr = 0, pi = 0, qr = 0, qi = 0;
+    for (size_t r = B; r-- > 0;) {
+      const double cr = wr[r * J + j], ci = wi[r * J + j];
+      const double npr = pr * ar - pi * ai + cr, npi = pr * ai + pi * ar + ci;
+      const double nqr = qr * br - qi * bi + cr, nqi = qr * bi + qi * br + ci;
+      pr = npr;
+      pi = npi;
+      qr = nqr;
+      qi = nqi;
+    }
+    q[j] = pr;
+    q[J + j] = pi;
+    q[2 * J + j] = qr;
+    q[3 * J + j] = qi;
+  }
+}
+
 }  // namespace haze::airlight::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -83,6 +129,7 @@ HWY_AFTER_NAMESPACE();
 namespace haze::airlight {
 
 HWY_EXPORT(LegendreSeriesBatch);
+HWY_EXPORT(BlockPolynomials2);
 
 namespace {
 // The recurrence factors α_k = (2k+1)/(k+1), β_k = -(k+1)/(k+2), tabulated once up to
@@ -108,6 +155,11 @@ void legendre_series_batch(const double* c, int order, const double* x, double* 
     const RecurrenceFactors f(order);
     HWY_DYNAMIC_DISPATCH(LegendreSeriesBatch)(c, order, x, out, count, f.alpha.data(), f.beta.data());
   }
+}
+
+void block_polynomials_2(const double* wr, const double* wi, std::size_t B, std::size_t J,
+                         std::complex<double> a, std::complex<double> b, double* q) {
+  HWY_DYNAMIC_DISPATCH(BlockPolynomials2)(wr, wi, B, J, a.real(), a.imag(), b.real(), b.imag(), q);
 }
 
 const char* simd_target_name() {

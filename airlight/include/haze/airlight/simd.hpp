@@ -1,6 +1,7 @@
 #pragma once
 // SIMD kernels with runtime dispatch (Google Highway): the same binary uses AVX-512 where
 // the CPU has it, AVX2 or SSE4 elsewhere, and scalar code as a last resort.
+#include <complex>
 #include <cstddef>
 
 namespace haze::airlight {
@@ -13,5 +14,13 @@ const char* simd_target_name();
 // Σ|c_n| there.
 void legendre_series_batch(const double* c, int order, const double* x, double* out,
                            std::size_t count);
+
+// J block polynomials at two points: for j < J, with the coefficients in columns
+// (w[r·J + j] = coefficient r of block j, split into real parts wr and imaginary parts wi),
+//   q_j(x) = Σ_{r<B} w[r·J + j] x^r   at x = a and x = b,
+// into q[j] + i q[J + j] (at a) and q[2J + j] + i q[3J + j] (at b). Horner over r with the
+// blocks across SIMD lanes (fused multiply-adds where the target has them).
+void block_polynomials_2(const double* wr, const double* wi, std::size_t B, std::size_t J,
+                         std::complex<double> a, std::complex<double> b, double* q);
 
 }  // namespace haze::airlight
