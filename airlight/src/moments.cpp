@@ -295,11 +295,11 @@ void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma, MomentWorkspace
   e.blocks = J;
   e.wr.assign(B * J, 0.0);
   e.wi.assign(B * J, 0.0);
-  for (std::size_t i = 0; i < K; ++i) {
-    const std::size_t j = i / B, r = i % B;
-    e.wr[r * J + j] = e.z[i + 1].real();
-    e.wi[r * J + j] = e.z[i + 1].imag();
-  }
+  for (std::size_t j = 0, i = 0; i < K; ++j)
+    for (std::size_t r = 0; r < B && i < K; ++r, ++i) {
+      e.wr[r * J + j] = e.z[i + 1].real();
+      e.wi[r * J + j] = e.z[i + 1].imag();
+    }
 }
 
 // x^p by binary powering in long double (rounded once to double).
