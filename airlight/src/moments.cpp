@@ -290,10 +290,10 @@ void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma, MomentWorkspace
     e.z[j] = cplx(zr, zi);
   }
   e.K = K;
-  // Blocked, transposed copy for block_sums: B ≈ √K, J ≥ K/B a multiple of 8 (whole SIMD
+  // Blocked, transposed copy for block_sums: B ≈ 2√K, J ≥ K/B a multiple of 8 (whole SIMD
   // vectors; the extra blocks are zero), wr[r·J + j] = Re z_{jB+r+1}.
   std::size_t B = 8;
-  while (B * B < K) B += 4;
+  while (B * B < 4 * K) B += 4;
   const std::size_t J = ((K + B - 1) / B + 7) / 8 * 8;
   e.block = B;
   e.blocks = J;
@@ -306,20 +306,42 @@ void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma, MomentWorkspace
     }
 }
 
-// x^p by binary powering in long double (rounded once to double).
+// x^p by binary powering in long double on split parts (rounded once to double).
 inline cplx power(cplx x, std::size_t p) {
-  using lcplx = std::complex<long double>;
-  lcplx r = 1, y(x);
+  long double rr = 1, ri = 0, yr = x.real(), yi = x.imag();
   while (p) {
-    if (p & 1) r *= y;
-    y *= y;
+    if (p & 1) {
+      const long double tr = rr * yr - ri * yi;
+      ri = rr * yi + ri * yr;
+      rr = tr;
+    }
+    const long double tr = yr * yr - yi * yi;
+    yi = 2 * yr * yi;
+    yr = tr;
     p >>= 1;
   }
-  return cplx(r);
+  return {static_cast<double>(rr), static_cast<double>(ri)};
+}
+
+// x^p in double (for the boundary estimate, which enters multiplied by the sensitivity ~1e-12).
+inline cplx power_double(cplx x, std::size_t p) {
+  double rr = 1, ri = 0, yr = x.real(), yi = x.imag();
+  while (p) {
+    if (p & 1) {
+      const double tr = rr * yr - ri * yi;
+      ri = rr * yi + ri * yr;
+      rr = tr;
+    }
+    const double tr = yr * yr - yi * yi;
+    yi = 2 * yr * yi;
+    yr = tr;
+    p >>= 1;
+  }
+  return {rr, ri};
 }
 
 // Σ_{k=1}^{K} z_k x^k at the two ends x = xa, xb, blocked: with w_i = z_{i+1} and blocks of
-// B coefficients, Σ_k z_k x^k = x Σ_j q_j X^j, X = x^B, q_j = Σ_{r<B} w_{jB+r} x^r. The J
+// B ≈ 2√K coefficients, Σ_k z_k x^k = x Σ_j q_j X^j, X = x^B, q_j = Σ_{r<B} w_{jB+r} x^r. The J
 // block polynomials run as independent Horner chains across j (SIMD lanes, simd.hpp; no
 // latency chain of length K), X comes from long double powering and the outer Horner in X
 // (J steps) runs in long double, so a chain of roundings is ~B + J long instead of K:
@@ -420,7 +442,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     const double kk = static_cast<double>(K + 1);
     auto particular = [&](double w, const End& e) -> cplx {
       if (w == 0) return 0;
-      return -w * reciprocal(cplx(s.H + e.e.real(), -kk * e.one_minus_sin)) * power(e.e, K + 1);
+      return -w * reciprocal(cplx(s.H + e.e.real(), -kk * e.one_minus_sin)) * power_double(e.e, K + 1);
     };
     const cplx boundary = particular(wb, b) - particular(wa, a);
     *olver_sum = -2.0 * (wb * pb - wa * pa) - kk * entry->z[K] * boundary;
