@@ -32,41 +32,6 @@ namespace haze::airlight {
 
 using cplx = std::complex<double>;
 
-namespace {
-
-// In-place radix-2 FFT, a_k ← Σ_j a_j e^{-2πi jk/M}, with roots[r] = e^{-2πi r/M}. The
-// butterflies work on the real and imaginary parts as doubles: the same operations as
-// std::complex's (products ac - bd, ad + bc), but without its pair of scalar stores and
-// vector reload per product, which stalled store forwarding (~60% of prepare() at order 128).
-void fft(std::vector<cplx>& a, const std::vector<cplx>& roots) {
-  const std::size_t m = a.size();
-  for (std::size_t i = 1, j = 0; i < m; ++i) {  // bit reversal
-    std::size_t bit = m >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) std::swap(a[i], a[j]);
-  }
-  double* x = reinterpret_cast<double*>(a.data());  // interleaved re, im
-  const double* w = reinterpret_cast<const double*>(roots.data());
-  for (std::size_t len = 2; len <= m; len <<= 1) {
-    const std::size_t step = m / len, half = len / 2;
-    for (std::size_t i = 0; i < m; i += len)
-      for (std::size_t j = 0; j < half; ++j) {
-        double* p = x + 2 * (i + j);
-        double* q = x + 2 * (i + j + half);
-        const double wr = w[2 * j * step], wi = w[2 * j * step + 1];
-        const double vr = q[0] * wr - q[1] * wi, vi = q[0] * wi + q[1] * wr;
-        const double ur = p[0], ui = p[1];
-        p[0] = ur + vr;
-        p[1] = ui + vi;
-        q[0] = ur - vr;
-        q[1] = ui - vi;
-      }
-  }
-}
-
-}  // namespace
-
 void trig_coefficients(const CosinePolynomial& f, double alpha, double beta, std::vector<cplx>& out,
                        std::vector<double>& xs, std::vector<double>& fs,
                        std::vector<cplx>& roots) {
@@ -93,10 +58,41 @@ void trig_coefficients(const CosinePolynomial& f, double alpha, double beta, std
   legendre_series_batch(f.legendre().data(), n, xs.data(), fs.data(), m);
   const double inv_m = 1.0 / m;
   if (use_fft) {
-    out.assign(fs.begin(), fs.end());
-    fft(out, roots);
+    // Split real and imaginary parts, bit-reversed on the copy, twiddles by stage (cached per
+    // m), then the vectorised butterflies (fft_split: the same operations as fft()).
+    struct FftTables {
+      std::size_t m = 0;
+      std::vector<std::size_t> reversed;
+      std::vector<double> twr, twi, re, im;
+    };
+    thread_local FftTables t;
+    const std::size_t mm = static_cast<std::size_t>(m);
+    if (t.m != mm) {
+      t.m = mm;
+      t.reversed.resize(mm);
+      for (std::size_t i = 0, j = 0; i < mm; ++i) {
+        t.reversed[i] = j;  // j = bit reversal of i
+        std::size_t bit = mm >> 1;
+        for (; j & bit; bit >>= 1) j ^= bit;
+        j ^= bit;
+      }
+      t.twr.resize(mm);
+      t.twi.resize(mm);
+      for (std::size_t len = 2; len <= mm; len <<= 1)
+        for (std::size_t j = 0; j < len / 2; ++j) {
+          t.twr[len / 2 - 1 + j] = roots[j * (mm / len)].real();
+          t.twi[len / 2 - 1 + j] = roots[j * (mm / len)].imag();
+        }
+      t.re.resize(mm);
+      t.im.resize(mm);
+    }
+    for (std::size_t i = 0; i < mm; ++i) {
+      t.re[t.reversed[i]] = fs[i];
+      t.im[i] = 0;
+    }
+    fft_split(t.re.data(), t.im.data(), mm, t.twr.data(), t.twi.data());
     out.resize(n + 1);
-    for (auto& c : out) c *= inv_m;
+    for (int k = 0; k <= n; ++k) out[k] = cplx(t.re[k] * inv_m, t.im[k] * inv_m);
     return;
   }
   // c_k = (1/m) Σ_j F_j e^{-2πi jk/m}.

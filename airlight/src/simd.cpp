@@ -122,6 +122,46 @@ void BlockPolynomials2(const double* HWY_RESTRICT wr, const double* HWY_RESTRICT
   }
 }
 
+// Radix-2 butterflies of fft_split (simd.hpp) on bit-reversed split data.
+void FftSplitStages(double* HWY_RESTRICT re, double* HWY_RESTRICT im, size_t m,
+                    const double* HWY_RESTRICT twr, const double* HWY_RESTRICT twi) {
+  const hn::ScalableTag<double> d;
+  const size_t lanes = hn::Lanes(d);
+  for (size_t len = 2; len <= m; len <<= 1) {
+    const size_t half = len / 2;
+    const double* wr = twr + half - 1;  // stage twiddles e^{-2πi j/len}, j < half
+    const double* wi = twi + half - 1;
+    if (half >= lanes) {
+      for (size_t i = 0; i < m; i += len)
+        for (size_t j = 0; j < half; j += lanes) {
+          double* pr = re + i + j;
+          double* pi = im + i + j;
+          const auto ar = hn::LoadU(d, pr), ai = hn::LoadU(d, pi);
+          const auto br = hn::LoadU(d, pr + half), bi = hn::LoadU(d, pi + half);
+          const auto cr = hn::LoadU(d, wr + j), ci = hn::LoadU(d, wi + j);
+          const auto vr = hn::Sub(hn::Mul(br, cr), hn::Mul(bi, ci));
+          const auto vi = hn::Add(hn::Mul(br, ci), hn::Mul(bi, cr));
+          hn::StoreU(hn::Add(ar, vr), d, pr);
+          hn::StoreU(hn::Add(ai, vi), d, pi);
+          hn::StoreU(hn::Sub(ar, vr), d, pr + half);
+          hn::StoreU(hn::Sub(ai, vi), d, pi + half);
+        }
+    } else {
+      for (size_t i = 0; i < m; i += len)
+        for (size_t j = 0; j < half; ++j) {
+          double* pr = re + i + j;
+          double* pi = im + i + j;
+          const double vr = pr[half] * wr[j] - pi[half] * wi[j], vi = pr[half] * wi[j] + pi[half] * wr[j];
+          const double ar = pr[0], ai = pi[0];
+          pr[0] = ar + vr;
+          pi[0] = ai + vi;
+          pr[half] = ar - vr;
+          pi[half] = ai - vi;
+        }
+    }
+  }
+}
+
 }  // namespace haze::airlight::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -130,6 +170,7 @@ namespace haze::airlight {
 
 HWY_EXPORT(LegendreSeriesBatch);
 HWY_EXPORT(BlockPolynomials2);
+HWY_EXPORT(FftSplitStages);
 
 namespace {
 // The recurrence factors α_k = (2k+1)/(k+1), β_k = -(k+1)/(k+2), tabulated once up to
@@ -160,6 +201,11 @@ void legendre_series_batch(const double* c, int order, const double* x, double* 
 void block_polynomials_2(const double* wr, const double* wi, std::size_t B, std::size_t J,
                          std::complex<double> a, std::complex<double> b, double* q) {
   HWY_DYNAMIC_DISPATCH(BlockPolynomials2)(wr, wi, B, J, a.real(), a.imag(), b.real(), b.imag(), q);
+}
+
+void fft_split(double* re, double* im, std::size_t m, const double* twiddle_re,
+               const double* twiddle_im) {
+  HWY_DYNAMIC_DISPATCH(FftSplitStages)(re, im, m, twiddle_re, twiddle_im);
 }
 
 const char* simd_target_name() {

@@ -23,4 +23,14 @@ void legendre_series_batch(const double* c, int order, const double* x, double* 
 void block_polynomials_2(const double* wr, const double* wi, std::size_t B, std::size_t J,
                          std::complex<double> a, std::complex<double> b, double* q);
 
+// The butterflies of an in-place radix-2 FFT of size m (a power of two), a_k ← Σ_j a_j
+// e^{-2πi jk/m}, on split real and imaginary parts already in bit-reversed order. The
+// twiddles are concatenated by stage: for the stage of length len (half = len/2) entries
+// half-1 .. 2·half-2 hold e^{-2πi j/len}, j < half (m - 1 entries in all). Vectorised where a
+// stage's half-length fills a vector. (GCC contracts a·b - c·d into fused multiply-adds in
+// C++ by default, also in intrinsics, so on FMA targets the roundings differ from a baseline
+// build's.)
+void fft_split(double* re, double* im, std::size_t m, const double* twiddle_re,
+               const double* twiddle_im);
+
 }  // namespace haze::airlight
