@@ -52,14 +52,27 @@ void trig_coefficients(const CosinePolynomial& f, double alpha, double beta, std
   }
   xs.resize(m);
   fs.resize(m);
-  // Sample at θ_j = 2πj/m: sin θ_j = -Im roots[j], cos θ_j = Re roots[j].
-  for (int j = 0; j < m; ++j)
-    xs[j] = std::clamp(-alpha * roots[j].imag() + beta * roots[j].real(), -1.0, 1.0);
-  legendre_series_batch(f.legendre().data(), n, xs.data(), fs.data(), m);
   const double inv_m = 1.0 / m;
+  // With α sin θ + β cos θ = r cos(θ - θ0), r = |(α, β)|, e^{-iθ0} = (β - iα)/r, the FFT route
+  // samples F at θ0 + 2πj/m: G_j = f(r cos(2πj/m)) is symmetric in j ↔ m - j, so only m/2 + 1
+  // evaluations of f are needed (half the Clenshaw work, the bulk of prepare() at high order).
+  // The transform Ĝ_k = m c_k e^{ikθ0} is then real (its computed imaginary part is rounding
+  // and is dropped) and c_k = e^{-ikθ0} Ĝ_k / m.
+  const double r = std::hypot(alpha, beta);
+  if (use_fft) {
+    const int half = m / 2;
+    for (int j = 0; j <= half; ++j) xs[j] = std::clamp(r * roots[j].real(), -1.0, 1.0);
+    legendre_series_batch(f.legendre().data(), n, xs.data(), fs.data(), half + 1);
+    for (int j = half + 1; j < m; ++j) fs[j] = fs[m - j];
+  } else {
+    // Sample at θ_j = 2πj/m: sin θ_j = -Im roots[j], cos θ_j = Re roots[j].
+    for (int j = 0; j < m; ++j)
+      xs[j] = std::clamp(-alpha * roots[j].imag() + beta * roots[j].real(), -1.0, 1.0);
+    legendre_series_batch(f.legendre().data(), n, xs.data(), fs.data(), m);
+  }
   if (use_fft) {
     // Split real and imaginary parts, bit-reversed on the copy, twiddles by stage (cached per
-    // m), then the vectorised butterflies (fft_split: the same operations as fft()).
+    // m), then the vectorised butterflies (fft_split).
     struct FftTables {
       std::size_t m = 0;
       std::vector<std::size_t> reversed;
@@ -92,7 +105,18 @@ void trig_coefficients(const CosinePolynomial& f, double alpha, double beta, std
     }
     fft_split(t.re.data(), t.im.data(), mm, t.twr.data(), t.twi.data());
     out.resize(n + 1);
-    for (int k = 0; k <= n; ++k) out[k] = cplx(t.re[k] * inv_m, t.im[k] * inv_m);
+    out[0] = t.re[0] * inv_m;
+    // e^{-ikθ0} by a long double chain (one rounding per power, no drift over k).
+    const long double wr = r > 0 ? beta / static_cast<long double>(r) : 1.0L;
+    const long double wi = r > 0 ? -alpha / static_cast<long double>(r) : 0.0L;
+    long double pr = 1, pi = 0;
+    for (int k = 1; k <= n; ++k) {
+      const long double tr = pr * wr - pi * wi;
+      pi = pr * wi + pi * wr;
+      pr = tr;
+      const double g = t.re[k] * inv_m;
+      out[k] = cplx(static_cast<double>(pr) * g, static_cast<double>(pi) * g);
+    }
     return;
   }
   // c_k = (1/m) Σ_j F_j e^{-2πi jk/m}.
