@@ -78,8 +78,19 @@ void trig_coefficients(const CosinePolynomial& f, double alpha, double beta, std
       std::vector<std::size_t> reversed;
       std::vector<double> twr, twi, re, im;
     };
-    thread_local FftTables t;
+    // A few sizes per thread (a piecewise light's pieces may differ in order).
+    thread_local FftTables tables[4];
+    thread_local unsigned next = 0;
     const std::size_t mm = static_cast<std::size_t>(m);
+    FftTables* found = nullptr;
+    for (auto& c : tables)
+      if (c.m == mm) found = &c;
+    if (!found) {
+      found = &tables[next];
+      next = (next + 1) % 4;
+      found->m = 0;
+    }
+    FftTables& t = *found;
     if (t.m != mm) {
       t.m = mm;
       t.reversed.resize(mm);
