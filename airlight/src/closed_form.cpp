@@ -58,7 +58,7 @@ void trig_coefficients(const CosinePolynomial& f, double alpha, double beta, std
   // evaluations of f are needed (half the Clenshaw work, the bulk of prepare() at high order).
   // The transform Ĝ_k = m c_k e^{ikθ0} is then real (its computed imaginary part is rounding
   // and is dropped) and c_k = e^{-ikθ0} Ĝ_k / m.
-  const double r = std::hypot(alpha, beta);
+  const double r = use_fft ? std::hypot(alpha, beta) : 0.0;
   if (use_fft) {
     const int half = m / 2;
     for (int j = 0; j <= half; ++j) xs[j] = std::clamp(r * roots[j].real(), -1.0, 1.0);
@@ -154,36 +154,54 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
   }
   trig_coefficients(distribution, geometry.d_el, geometry.d_c, m_light_trig, m_samples_x,
                     m_samples_f, m_light_roots);
-  // γ = φ * δ over k = -N..N; only k ≥ 0 is stored (γ_{-k} = conj γ_k). δ over -N_D..N_D in
-  // split real and imaginary parts, so the inner loop is a plain sweep over k (the terms of
-  // each γ_k are added in the same order, i ascending, as a double loop over i and j would).
+  // γ = φ * δ over k = -N..N; only k ≥ 0 is stored (γ_{-k} = conj γ_k).
   const int np = static_cast<int>(m_phase_trig.size()) - 1;
   const int nd = static_cast<int>(m_light_trig.size()) - 1;
-  m_delta_re.resize(2 * nd + 1);
-  m_delta_im.resize(2 * nd + 1);
-  for (int j = 0; j <= nd; ++j) {
-    m_delta_re[nd + j] = m_delta_re[nd - j] = m_light_trig[j].real();
-    m_delta_im[nd + j] = m_light_trig[j].imag();
-    m_delta_im[nd - j] = -m_light_trig[j].imag();
-  }
   const int n = np + nd;
   m_gamma_re.assign(n + 1, 0.0);
   m_gamma_im.assign(n + 1, 0.0);
-  for (int i = -np; i <= np; ++i) {
-    const cplx p = i >= 0 ? m_phase_trig[i] : std::conj(m_phase_trig[-i]);
-    const double pr = p.real(), pi = p.imag();
-    const int k0 = std::max(0, i - nd), k1 = std::min(n, i + nd);  // |k - i| ≤ N_D, 0 ≤ k ≤ N
-    double* __restrict gr = m_gamma_re.data();
-    double* __restrict gi = m_gamma_im.data();
-    const double* __restrict dr = m_delta_re.data() + nd - i;  // dr[k] = Re δ_{k-i}
-    const double* __restrict di = m_delta_im.data() + nd - i;
-    for (int k = k0; k <= k1; ++k) {
-      gr[k] += pr * dr[k] - pi * di[k];
-      gi[k] += pr * di[k] + pi * dr[k];
+  if (n <= 8) {
+    // Low order: a direct double loop (the split form below costs more than it saves here).
+    m_gamma.assign(n + 1, cplx(0, 0));
+    auto phi = [&](int k) { return k >= 0 ? m_phase_trig[k] : std::conj(m_phase_trig[-k]); };
+    auto del = [&](int k) { return k >= 0 ? m_light_trig[k] : std::conj(m_light_trig[-k]); };
+    for (int i = -np; i <= np; ++i)
+      for (int j = -nd; j <= nd; ++j)
+        if (i + j >= 0) m_gamma[i + j] += phi(i) * del(j);
+    for (int k = 0; k <= n; ++k) {
+      m_gamma_re[k] = m_gamma[k].real();
+      m_gamma_im[k] = m_gamma[k].imag();
     }
+  } else {
+    // The longer factor (usually the light's) over -ni..ni in split real and imaginary parts,
+    // so the inner loop is a plain sweep over k; the outer loop runs over the shorter factor.
+    const bool light_inner = nd >= np;
+    const auto& inner = light_inner ? m_light_trig : m_phase_trig;
+    const auto& outer = light_inner ? m_phase_trig : m_light_trig;
+    const int ni = light_inner ? nd : np, no = light_inner ? np : nd;
+    m_delta_re.resize(2 * ni + 1);
+    m_delta_im.resize(2 * ni + 1);
+    for (int j = 0; j <= ni; ++j) {
+      m_delta_re[ni + j] = m_delta_re[ni - j] = inner[j].real();
+      m_delta_im[ni + j] = inner[j].imag();
+      m_delta_im[ni - j] = -inner[j].imag();
+    }
+    for (int i = -no; i <= no; ++i) {
+      const cplx p = i >= 0 ? outer[i] : std::conj(outer[-i]);
+      const double pr = p.real(), pi = p.imag();
+      const int k0 = std::max(0, i - ni), k1 = std::min(n, i + ni);  // |k - i| ≤ ni, 0 ≤ k ≤ N
+      double* __restrict gr = m_gamma_re.data();
+      double* __restrict gi = m_gamma_im.data();
+      const double* __restrict dr = m_delta_re.data() + ni - i;  // dr[k] = Re inner_{k-i}
+      const double* __restrict di = m_delta_im.data() + ni - i;
+      for (int k = k0; k <= k1; ++k) {
+        gr[k] += pr * dr[k] - pi * di[k];
+        gi[k] += pr * di[k] + pi * dr[k];
+      }
+    }
+    m_gamma.resize(n + 1);
+    for (int k = 0; k <= n; ++k) m_gamma[k] = cplx(m_gamma_re[k], m_gamma_im[k]);
   }
-  m_gamma.resize(n + 1);
-  for (int k = 0; k <= n; ++k) m_gamma[k] = cplx(m_gamma_re[k], m_gamma_im[k]);
   m_workspace.forget_gamma();  // the per-H adjoint solutions belong to the old γ
   m_moments.resize(m_gamma.size());
   m_batch_ray = {geometry.h, geometry.x_h, geometry.x_h_lo, std::log(geometry.h), total_order(),
