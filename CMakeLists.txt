@@ -74,6 +74,7 @@ haze_require(CGAL libcgal-dev)
 haze_require(Ceres libceres-dev)
 haze_require(Imath libopenexr-dev)
 haze_require(OpenEXR libopenexr-dev)
+find_package(Threads REQUIRED)
 
 # OpenImageIO's packaged CMake config references OpenCV headers that are not
 # installed; its pkg-config file works (see README, "Dependencies").

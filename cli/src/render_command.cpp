@@ -16,6 +16,7 @@
 #include "command.hpp"
 #include "haze/renderer/image_io.hpp"
 #include "haze/renderer/partial.hpp"
+#include "haze/renderer/image_plugin.hpp"
 #include "haze/renderer/render.hpp"
 
 namespace {
@@ -129,6 +130,9 @@ int run(const Options& o) {
 
   hr::Scene scene;
   try {
+    // Load the image module (OpenImageIO, ~0.2 s) in the background while the scene is
+    // read and rendered.
+    haze::images::preload_images();
     scene = hr::load_scene(o.scene);
   } catch (const hr::SceneError& e) {
     std::fprintf(stderr, "%s\n", e.what());

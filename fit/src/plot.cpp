@@ -1,6 +1,6 @@
 #include "haze/fit/plot.hpp"
 
-#include <OpenImageIO/imageio.h>
+#include "haze/renderer/image_plugin.hpp"
 
 #include <algorithm>
 #include <array>
@@ -45,14 +45,14 @@ class Canvas {
   }
 
   void write(const std::string& path) const {
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) throw std::runtime_error("cannot write plot " + path + ": " + OIIO::geterror());
-    const OIIO::ImageSpec spec(m_size, m_size, 3, OIIO::TypeDesc::UINT8);
     std::vector<unsigned char> bytes(m_pixels.size());
     for (std::size_t i = 0; i < bytes.size(); ++i)
       bytes[i] = static_cast<unsigned char>(std::lround(std::clamp(m_pixels[i], 0.0f, 1.0f) * 255.0f));
-    if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, bytes.data()) || !out->close())
-      throw std::runtime_error("cannot write plot " + path + ": " + out->geterror());
+    haze::images::WriteRequest r;
+    r.width = r.height = m_size;
+    r.bytes = bytes.data();
+    const std::string error = haze::images::images().write(path, r);
+    if (!error.empty()) throw std::runtime_error("cannot write plot " + path + ": " + error);
   }
 
  private:

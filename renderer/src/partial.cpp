@@ -1,7 +1,7 @@
 // Partial renders: writing a cancelled frame with its tile marks, reading it back, resuming.
 #include "haze/renderer/partial.hpp"
+#include "haze/renderer/image_plugin.hpp"
 
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -90,35 +90,37 @@ void write_partial(const std::filesystem::path& file, const Frame& frame, const 
 }
 
 PartialFrame read_partial(const std::filesystem::path& file) {
-  namespace OIIO = OIIO_NAMESPACE;
   const auto fail = [&](const std::string& why) {
     throw std::runtime_error("cannot resume from " + file.string() + ": " + why);
   };
-  auto in = OIIO::ImageInput::open(file.string());
-  if (!in) fail(OIIO::geterror());
-  const OIIO::ImageSpec spec = in->spec();
-  const std::string partial(spec.get_string_attribute("haze:partial"));
-  const std::string tile_size(spec.get_string_attribute("haze:tile_size"));
+  images::ReadResult in;
+  const std::string error = images::images().read(file.string(), in);
+  if (!error.empty()) fail(error);
+  const auto attribute = [&](const std::string& name) {
+    for (const auto& [k, v] : in.attributes)
+      if (k == name) return v;
+    return std::string();
+  };
+  const std::string partial = attribute("haze:partial");
+  const std::string tile_size = attribute("haze:tile_size");
   if (partial.empty()) fail("not a partial render of haze render (no haze:partial attribute)");
   if (tile_size != std::to_string(Frame::tile_size))
     fail("its tiles are " + tile_size + " pixels, expected " +
          std::to_string(Frame::tile_size));
-  const auto mark = std::find(spec.channelnames.begin(), spec.channelnames.end(), mark_channel);
-  if (mark == spec.channelnames.end()) fail("it has no tile_done channel");
-  const int mark_index = static_cast<int>(mark - spec.channelnames.begin());
-  const int nc = spec.nchannels;
+  const auto mark = std::find(in.channels.begin(), in.channels.end(), mark_channel);
+  if (mark == in.channels.end()) fail("it has no tile_done channel");
+  const int mark_index = static_cast<int>(mark - in.channels.begin());
+  const int nc = static_cast<int>(in.channels.size());
 
   PartialFrame r;
-  r.resume_key = std::string(spec.get_string_attribute("haze:resume_key"));
+  r.resume_key = attribute("haze:resume_key");
   Frame& f = r.frame;
-  f.full_width = spec.full_width;
-  f.full_height = spec.full_height;
-  f.window = Crop{spec.x, spec.x + spec.width, spec.y, spec.y + spec.height};
+  f.full_width = in.full_width;
+  f.full_height = in.full_height;
+  f.window = Crop{in.x, in.x + in.width, in.y, in.y + in.height};
   for (int c = 0; c < nc; ++c)
-    if (c != mark_index) f.channels.push_back(spec.channelnames[c]);
-  std::vector<float> all(static_cast<std::size_t>(spec.width) * spec.height * nc);
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, all.data())) fail(in->geterror());
-  in->close();
+    if (c != mark_index) f.channels.push_back(in.channels[c]);
+  const std::vector<float>& all = in.pixels;
 
   const Crop& w = f.window;
   const std::size_t np = static_cast<std::size_t>(w.width()) * w.height();

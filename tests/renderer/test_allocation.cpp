@@ -14,10 +14,25 @@
 
 #include "haze/renderer/render.hpp"
 
+// Under AddressSanitizer (tools/sanitize) the replacement is left out: ASan's own operator new
+// serves part of the allocations and would see them freed by this free(); the check runs in
+// the plain suite.
+#if defined(__SANITIZE_ADDRESS__)
+#define HAZE_COUNT_ALLOCATIONS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HAZE_COUNT_ALLOCATIONS 0
+#endif
+#endif
+#ifndef HAZE_COUNT_ALLOCATIONS
+#define HAZE_COUNT_ALLOCATIONS 1
+#endif
+
 namespace {
 std::atomic<long long> g_allocations{0};
 }  // namespace
 
+#if HAZE_COUNT_ALLOCATIONS
 void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size ? size : 1)) return p;
@@ -25,6 +40,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace {
 
@@ -71,6 +87,7 @@ size = 20
 }
 
 TEST(Allocation, NoHeapAllocationPerRay) {
+  if (!HAZE_COUNT_ALLOCATIONS) GTEST_SKIP() << "operator new is not replaced under AddressSanitizer";
   allocations_of_render(16);  // first-use caches (tables, thread-local buffers)
   const long long small = allocations_of_render(32), large = allocations_of_render(96);
   std::printf("allocations: %lld for 32x32, %lld for 96x96 (8192 more camera rays)\n", small, large);
