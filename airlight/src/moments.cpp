@@ -220,49 +220,21 @@ OlverAdjoint& cache_entry(MomentWorkspace& ws, double H, std::size_t n) {
   e.H = H;
   e.n = n;
   e.growth = homogeneous_growth(H, n, kForwardGrowthLimit);
+  e.state = 0;
   e.K = 0;
   return e;
 }
 
-// Olver's elimination for H (the same steps and stopping index K as trig_moments' solve),
-// then the adjoint solve T^T z = g, g_k = γ_k (k ≤ N), 0 beyond. With T = L U, L lower
-// bidiagonal (diagonal m_k, subdiagonal a_k), U unit upper (superdiagonal c'_k = c_k/m_k):
+// The adjoint solve T^T z = g, g_k = γ_k (k ≤ N), 0 beyond, from the pivots recorded by the
+// first direct solve at this H (the same elimination and stopping index K). With
+// T = L U, L lower bidiagonal (diagonal m_k, subdiagonal a_k), U unit upper (superdiagonal
+// c'_k = c_k/m_k):
 //   U^T y = g:  y_k = g_k - c'_{k-1} y_{k-1};   L^T z = y:  z_k = (y_k - a_{k+1} z_{k+1}) / m_k,
 // with a_{k+1} = -k.
-void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma, MomentWorkspace& ws) {
-  const std::size_t n = e.n;
-  const double H = e.H;
-  auto& cp = ws.c;   // c'_k
-  auto& im = ws.d;   // 1/m_k
-  cp.resize(std::max<std::size_t>(cp.size(), n + 2));
-  im.resize(std::max<std::size_t>(im.size(), n + 2));
-  double sensitivity2 = 1;
-  std::size_t k = 1;
-  constexpr std::size_t k_limit = 1 << 20;
-  // Complex arithmetic on split doubles (the same operations as std::complex's, kept in
-  // registers: std::complex's products went through the stack, stalling store forwarding).
-  double cr = 0, ci = 0;  // c'_{k-1}
-  for (;; ++k) {
-    if (k + 1 >= cp.size()) {
-      cp.resize(2 * cp.size());
-      im.resize(2 * im.size());
-    }
-    const double kd = static_cast<double>(k);
-    // m_k = b_k - a_k c'_{k-1}, b_k = (2H, -2k), a_k = -(k - 1).
-    const double ak = -(kd - 1);
-    const double mr = k == 1 ? 2 * H : 2 * H - ak * cr, mi = k == 1 ? -2 * kd : -2 * kd - ak * ci;
-    const double s = 1 / (mr * mr + mi * mi);
-    const double ir = mr * s, ii = -mi * s;
-    im[k] = cplx(ir, ii);
-    cr = (kd + 1) * ir;
-    ci = (kd + 1) * ii;
-    cp[k] = cplx(cr, ci);
-    if (k >= n) {
-      sensitivity2 *= cr * cr + ci * ci;
-      if (sensitivity2 < kOlverSensitivity * kOlverSensitivity || k >= k_limit) break;
-    }
-  }
-  const std::size_t K = k;
+void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma) {
+  const std::size_t n = e.n, K = e.K;
+  const auto& cp = e.cp;
+  const auto& im = e.im;
   e.z.resize(K + 1);
   // y into z (y_k = g_k - c'_{k-1} y_{k-1}), then z in place (z_k = (y_k + k z_{k+1}) / m_k,
   // a_{k+1} = -k, z_{K+1} = 0).
@@ -289,7 +261,7 @@ void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma, MomentWorkspace
     zi = ur * mi + ui * mr;
     e.z[j] = cplx(zr, zi);
   }
-  e.K = K;
+  e.state = 2;
   // Blocked, transposed copy for block_sums: B ≈ 2√K, J ≥ K/B a multiple of 8 (whole SIMD
   // vectors; the extra blocks are zero), wr[r·J + j] = Re z_{jB+r+1}.
   std::size_t B = 8;
@@ -372,10 +344,11 @@ void block_sums(const OlverAdjoint& e, cplx xa, cplx xb, std::vector<double>& sc
   pb = cplx(static_cast<double>(sbr * br - sbi * bi), static_cast<double>(sbr * bi + sbi * br));
 }
 
-// trig_moments, and with non-empty gamma trig_moment_sum's Olver route: there *olver_sum
-// receives Σ_{k=1}^{N} γ_k M_k and out[1..N] is left untouched.
+// trig_moments, and with non-empty gamma trig_moment_sum's Olver route: from the second
+// interval at an H on, *summed is set, *olver_sum receives Σ_{k=1}^{N} γ_k M_k and out[1..N]
+// is left untouched.
 MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorkspace& ws,
-                         std::span<const cplx> gamma, cplx* olver_sum) {
+                         std::span<const cplx> gamma, cplx* olver_sum, bool* summed) {
   if (out.empty()) return MomentRoute::zero_extinction;
   const std::size_t n = out.size() - 1;  // highest order N
   const End a = end_at(s.v_a);
@@ -432,10 +405,10 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   if (s.H < 1 && s.H * s.v_a > kForwardLossLimit && moments_far_tail(s, out, ws.piece))
     return MomentRoute::short_interval;
 
-  if (entry) {
+  if (entry && entry->state >= 1) {
     // Olver through the adjoint (trig_moment_sum): S = Σ z_k d_k - (K + 1) z_K M_{K+1},
     // d_k = -2 (w_b e^{ikθb} - w_a e^{ikθa}), M_{K+1} the asymptotic boundary value below.
-    if (entry->K == 0) solve_adjoint(*entry, gamma, ws);
+    if (entry->state == 1) solve_adjoint(*entry, gamma);
     const std::size_t K = entry->K;
     cplx pa, pb;
     block_sums(*entry, a.e, wb != 0 ? b.e : cplx(0, 0), ws.sums, pa, pb);
@@ -446,23 +419,28 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     };
     const cplx boundary = particular(wb, b) - particular(wa, a);
     *olver_sum = -2.0 * (wb * pb - wa * pa) - kk * entry->z[K] * boundary;
+    *summed = true;
     return MomentRoute::olver;
   }
   // Olver: equations k = 1..K-1,  a_k M_{k-1} + b_k M_k + c_k M_{k+1} = d_k with
   // a_k = -(k - 1), b_k = -2(ik - H), c_k = k + 1, d_k = -2 B_k, and M_K = 0.
-  auto& cp = ws.c;
+  // With a cache entry (trig_moment_sum) the pivots go straight into it: they depend on H
+  // only and serve the next interval's adjoint solve.
+  auto& cp = entry ? entry->cp : ws.c;
   auto& dp = ws.d;
+  auto& im = entry ? entry->im : ws.inv_m;
   cp.resize(std::max<std::size_t>(cp.size(), n + 2));
   dp.resize(std::max<std::size_t>(dp.size(), n + 2));
+  im.resize(std::max<std::size_t>(im.size(), n + 2));
   cplx ea = a.e, eb = b.e;
   double sensitivity2 = 1;
   std::size_t k = 1;
   constexpr std::size_t k_limit = 1 << 20;  // cannot be reached for H > 0 (growth e^{2√(Hk)})
   for (;; ++k) {
-    if (k + 1 >= cp.size()) {
-      cp.resize(2 * cp.size());
-      dp.resize(2 * dp.size());
-    }
+    // Each buffer grows on its own (dp is shared by the cache entries' pivot buffers).
+    if (k + 1 >= cp.size()) cp.resize(2 * (k + 1));
+    if (k + 1 >= dp.size()) dp.resize(2 * (k + 1));
+    if (k + 1 >= im.size()) im.resize(2 * (k + 1));
     const double kd = static_cast<double>(k);
     const cplx bk = wb * eb - wa * ea;
     ea *= a.e;
@@ -479,12 +457,17 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
       rhs = dk - ak * dp[k - 1];
     }
     const cplx inv_m = reciprocal(m);
+    im[k] = inv_m;
     cp[k] = (kd + 1) * inv_m;
     dp[k] = rhs * inv_m;
     if (k >= n) {
       sensitivity2 *= std::norm(cp[k]);  // squared, to avoid a square root per step
       if (sensitivity2 < kOlverSensitivity * kOlverSensitivity || k >= k_limit) break;
     }
+  }
+  if (entry) {
+    entry->K = k;
+    entry->state = 1;
   }
   // Back substitution from the boundary value M_{K+1} estimated by the particular solution of
   // the recurrence for each end's geometric right-hand side -2 w e^{ik θ}: for k ≫ 1,
@@ -509,7 +492,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
 }  // namespace
 
 MomentRoute trig_moments(const SegmentEnds& s, std::span<cplx> out, MomentWorkspace& ws) {
-  return moments_impl(s, out, ws, {}, nullptr);
+  return moments_impl(s, out, ws, {}, nullptr, nullptr);
 }
 
 double trig_moment_sum(const SegmentEnds& s, std::span<const cplx> gamma, std::span<cplx> moments,
@@ -519,8 +502,9 @@ double trig_moment_sum(const SegmentEnds& s, std::span<const cplx> gamma, std::s
     return 0;
   }
   cplx olver_sum = 0;
-  route = moments_impl(s, moments.first(gamma.size()), ws, gamma, &olver_sum);
-  if (route == MomentRoute::olver) return gamma[0].real() * moments[0].real() + 2 * olver_sum.real();
+  bool summed = false;
+  route = moments_impl(s, moments.first(gamma.size()), ws, gamma, &olver_sum, &summed);
+  if (summed) return gamma[0].real() * moments[0].real() + 2 * olver_sum.real();
   double sum = gamma[0].real() * moments[0].real();
   for (std::size_t k = 1; k < gamma.size(); ++k) sum += 2 * (gamma[k] * moments[k]).real();
   return sum;

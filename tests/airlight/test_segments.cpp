@@ -153,10 +153,11 @@ TEST(Segments, ClosedFormHighOrder) {
 // z = T^{-T} γ, kept per H for the γ of the last prepare()). Each reference segment is cut into
 // four lit intervals, evaluated in three extinctions (the reference's and two others, as the
 // renderer's colour channels) in an interleaved order that reuses and evicts cache entries;
-// then the reference segment itself. Checks: every interval equals a fresh method's value
-// (no cache) to rounding; the four intervals at the reference's σt add up to the reference
-// (mixed error as the other tests); a prepare() with another light on the same geometry (the
-// same H) does not reuse the old light's solution.
+// then the reference segment itself. Checks: every interval agrees with a fresh method's value
+// (no cache: the direct solve) to 1e-12 mixed error; the four intervals at the reference's σt add up to the reference
+// (mixed error as the other tests); a prepare() with another light of the same order on the
+// same geometry (the same H, N and pivots, whose adjoint solutions have been formed) does not
+// reuse the old light's solution.
 TEST(Segments, ClosedFormCachedIntervalsMatchFreshAndReference) {
   for (const char* name : {"segments_high_order.jsonl", "segments.jsonl"}) {
     const auto table = load(name);
@@ -178,8 +179,14 @@ TEST(Segments, ClosedFormCachedIntervalsMatchFreshAndReference) {
       std::vector<double> decoy(s.distribution.order() + 1);
       for (std::size_t n = 0; n < decoy.size(); ++n) decoy[n] = 1.0 / (n + 1);
       cached.prepare(g, s.phase, al::distribution::legendre(decoy));
-      for (double x : sig) (void)cached.evaluate(x, s.t0, s.t1);
+      for (double x : sig) {  // two intervals per H: the second solves the decoy's adjoint
+        (void)cached.evaluate(x, cut[0], cut[2]);
+        (void)cached.evaluate(x, cut[2], cut[4]);
+      }
       cached.prepare(g, s.phase, s.distribution);
+      al::ClosedFormMethod unit;  // Φ = D = 1: the bound's integral
+      const std::vector<double> one{1.0};
+      unit.prepare(g, al::CosinePolynomial::from_power(one), al::CosinePolynomial::from_power(one));
       double parts[4] = {0, 0, 0, 0};
       for (int pass = 0; pass < 2; ++pass)
         for (int i = 0; i < 4; ++i)
@@ -191,11 +198,15 @@ TEST(Segments, ClosedFormCachedIntervalsMatchFreshAndReference) {
             al::ClosedFormMethod fresh;
             fresh.prepare(g, s.phase, s.distribution);
             const double f = fresh.evaluate(sig[ch], cut[j], cut[j + 1]);
-            // Both paths run the same arithmetic, so they agree exactly; allow rounding.
-            const double scale = std::abs(f) + 1e-300;
-            const double d = v == f ? 0.0 : std::abs(v - f) / scale;
+            // A fresh method takes the direct Olver solve where the cached one (from the
+            // second interval at an H on) sums through the adjoint: two roundings of the same
+            // exact value, compared in the mixed error of the tables with this interval's own
+            // bound B = max|Φ| max|D| ∫ e^{-σt(t + d)}/d² dt (conventions §3).
+            const double bound = s.phase.max_abs() * s.distribution.max_abs() *
+                                 unit.evaluate(sig[ch], cut[j], cut[j + 1]);
+            const double d = v == f ? 0.0 : std::abs(v - f) / (std::abs(f) + 1e-3 * bound);
             worst_fresh = std::max(worst_fresh, d);
-            EXPECT_LE(d, 1e-14) << s.id << " interval " << j << " sigma_t " << sig[ch];
+            EXPECT_LE(d, 1e-12) << s.id << " interval " << j << " sigma_t " << sig[ch];
             if (ch == 0 && pass == 1) parts[j] = v;
           }
       const double whole = s.sigma_s * s.intensity * cached.evaluate(st, s.t0, s.t1);
