@@ -17,9 +17,9 @@
 //                   M_{K+1} from the recurrence's asymptotic particular solution.
 //                   M_0 still comes from its closed form. trig_moment_sum (the scalar
 //                   ClosedFormMethod::evaluate) folds this solve into the segment's sum: T
-//                   depends on H only, so the adjoint z = T^{-T} γ is solved once per (H, γ)
-//                   (the same elimination and K) and each interval costs two polynomials of
-//                   degree K in e^{iθa}, e^{iθb} (block_sums), no division.
+//                   depends on H only, so from the second interval at an H on, the adjoint
+//                   z = T^{-T} γ (from the first solve's pivots and K) gives each interval as
+//                   two polynomials of degree K in e^{iθa}, e^{iθb} (block_sums), no division.
 //  short_interval   where the difference of antiderivatives would cancel (an interval short
 //                   against the scales of e^{-Hv} and e^{iNθ}): a 12-point Gauss–Legendre rule
 //                   in θ. There the integrand's bandwidth β = (N Δθ + H Δv)/2 ≤ 2 and its

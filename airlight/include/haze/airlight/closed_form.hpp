@@ -18,10 +18,11 @@ class ClosedFormMethod final : public SegmentMethod {
   std::string name() const override { return "closed-form"; }
   void prepare(const RayLightGeometry& geometry, const CosinePolynomial& phase,
                const CosinePolynomial& distribution) override;
-  // On Olver's route (order above ~8) the first interval at a given σt after prepare() solves
-  // the adjoint system for H = σt·h (O(K) with K ≈ (√N + 7/√H)², as one Olver solve); the
-  // last three H are kept, so further intervals of the ray in those channels cost O(K)
-  // multiply-adds and no division (trig_moment_sum in moments.hpp).
+  // On Olver's route (order above ~8) the first interval at a given σt after prepare() is one
+  // Olver solve for H = σt·h (O(K) with divisions, K ≈ (√N + 7/√H)²) that keeps its pivots;
+  // the second turns them into the adjoint solution (O(K), no division); from then on each
+  // interval of the ray in that channel costs O(K) multiply-adds (trig_moment_sum in
+  // moments.hpp). The last three H (a ray's colour channels) are kept.
   double evaluate(double sigma_t, double t0, double t1) override;
   // Batched evaluate (SIMD over lanes, batch.hpp): out[i] = A(t0[i], t1[i]) at extinction
   // sigma_t[i], for segments of the last prepare()'s ray and light; the lanes are typically
