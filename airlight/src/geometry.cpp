@@ -62,9 +62,11 @@ inline DD dot(const Vec3DD& a, const Vec3DD& b) { return add(add(mul(a.x, b.x), 
 
 // The baseline x86-64 build has no FMA instruction, so std::fma is a call into libm (21 of
 // them here: 60% of this function's time in a render profile). A clone for CPUs with FMA,
-// picked at load time, inlines them; both clones compute the same correctly rounded fma, and
-// the project compiles with -std=c++20 (no floating-point contraction), so they return the
-// same bits.
+// picked at load time, inlines them. Both compute the same correctly rounded std::fma, but GCC
+// also contracts other a·b + c of the FMA clone into fused operations (C++ has no ISO
+// contraction default in GCC), so the clones may differ in the last bit of the non-error-free
+// parts (measured: d_c on one stress-table row; renders unchanged); both keep the
+// double-double precision argued above.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("fma", "default")))
 #endif
