@@ -16,11 +16,15 @@ def main(src, dst):
     rows = list(csv.DictReader(open(src)))
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for method, style in (("closed-form", "o-"), ("paper", "s--")):
-        pts = [(int(r["total_order"]), float(r["ns_segment"]), float(r["ns_evaluate"])) for r in rows
+        pts = [(int(r["total_order"]), float(r["ns_segment"]), float(r["ns_evaluate"]),
+                float(r["ns_single"]) if r.get("ns_single") else None) for r in rows
                if r["method"] == method]
         if not pts:
             continue
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], style, label=f"{method}: setup + one interval")
+        if all(p[3] is not None for p in pts):
+            ax.plot([p[0] for p in pts], [p[3] for p in pts], style, color="C3" if method == "closed-form" else "C4",
+                    label=f"{method}: one segment alone (prepare + its interval)")
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], style, label=f"{method}: prepare + one of 64 intervals")
         ax.plot([p[0] for p in pts], [p[2] for p in pts], style, alpha=0.45,
                 label=f"{method}: each further interval")
     ax.set_xscale("log", base=2)

@@ -202,12 +202,12 @@ int run_bench_order(double seconds, const std::string& csv_path, bool with_paper
   std::ofstream csv;
   if (!csv_path.empty()) {
     csv.open(csv_path);
-    csv << "method,total_order,ns_prepare,ns_evaluate,ns_segment\n";
+    csv << "method,total_order,ns_prepare,ns_evaluate,ns_segment,ns_single\n";
   }
   using clock = std::chrono::steady_clock;
   const double sigma_t = 0.12;
   auto measure = [&](auto& method, const auto& phase, const auto& light, double& ns_prep,
-                     double& ns_eval) {
+                     double& ns_eval, double& ns_single) {
     double sum = 0;
     std::size_t count = 0;
     auto start = clock::now();
@@ -231,10 +231,28 @@ int run_bench_order(double seconds, const std::string& csv_path, bool with_paper
       elapsed = std::chrono::duration<double>(clock::now() - start).count();
     }
     ns_eval = 1e9 * elapsed / count;  // includes 1/64 of a prepare
+    // A ray with one lit interval in one channel: prepare, then that interval only (it pays
+    // every per-(ray, light, σt) set-up, such as the Olver solve of its extinction).
+    count = 0;
+    elapsed = 0;
+    start = clock::now();
+    while (elapsed < seconds) {
+      for (std::size_t i = 0; i < geo.size(); ++i) {
+        method.prepare(geo[i], phase, light);
+        sum += method.evaluate(sigma_t, samples[i].t0, samples[i].t1);
+      }
+      count += geo.size();
+      elapsed = std::chrono::duration<double>(clock::now() - start).count();
+    }
+    ns_single = 1e9 * elapsed / count;
     return sum;
   };
   std::printf("haze bench order: ns per segment against total order (Rayleigh phase + light of order N-2)\n");
-  std::printf("%-12s %5s %12s %12s %12s\n", "method", "order", "ns/prepare", "ns/interval", "ns/segment");
+  std::printf("ns/interval: the mean of 64 intervals of one ray at one extinction after a prepare;\n"
+              "ns/segment = ns/prepare + ns/interval; ns/single: a prepare and one interval (a ray\n"
+              "with one lit interval per channel pays every per-extinction set-up on it)\n");
+  std::printf("%-12s %5s %12s %12s %12s %12s\n", "method", "order", "ns/prepare", "ns/interval", "ns/segment",
+              "ns/single");
   double checksum = 0;
   std::vector<std::string> methods{"closed-form"};
   if (with_paper) methods.push_back("paper");
@@ -245,10 +263,11 @@ int run_bench_order(double seconds, const std::string& csv_path, bool with_paper
       for (int n = 0; n < order - 1; ++n) b[n] = (2 * n + 1) * std::pow(0.9, n) / (order - 1);
       const auto light = al::distribution::legendre(b);
       auto method = al::make_method(name);
-      double prep = 0, eval = 0;
-      checksum += measure(*method, rayleigh, light, prep, eval);
-      std::printf("%-12s %5d %12.1f %12.1f %12.1f\n", name.c_str(), order, prep, eval, prep + eval);
-      if (csv) csv << name << ',' << order << ',' << prep << ',' << eval << ',' << prep + eval << '\n';
+      double prep = 0, eval = 0, single = 0;
+      checksum += measure(*method, rayleigh, light, prep, eval, single);
+      std::printf("%-12s %5d %12.1f %12.1f %12.1f %12.1f\n", name.c_str(), order, prep, eval, prep + eval, single);
+      if (csv)
+        csv << name << ',' << order << ',' << prep << ',' << eval << ',' << prep + eval << ',' << single << '\n';
     }
   }
   // Narrow spot: polynomial ς^64 against the compact cone ς^4 on [cos 10°, 1].
@@ -257,11 +276,11 @@ int run_bench_order(double seconds, const std::string& csv_path, bool with_paper
     const al::PiecewiseCosine poly = al::distribution::spot(64);
     const al::PiecewiseCosine cone = al::distribution::compact_spot(4, std::cos(10 * M_PI / 180));
     const al::PiecewiseCosine iso = al::phase::isotropic();
-    double prep = 0, eval = 0;
-    checksum += measure(method, iso, poly, prep, eval);
-    std::printf("%-26s %12.1f %12.1f %12.1f\n", "spot cos^64 (polynomial)", prep, eval, prep + eval);
-    checksum += measure(method, iso, cone, prep, eval);
-    std::printf("%-26s %12.1f %12.1f %12.1f\n", "cone 10° (compact, ς^4)", prep, eval, prep + eval);
+    double prep = 0, eval = 0, single = 0;
+    checksum += measure(method, iso, poly, prep, eval, single);
+    std::printf("%-26s %12.1f %12.1f %12.1f %12.1f\n", "spot cos^64 (polynomial)", prep, eval, prep + eval, single);
+    checksum += measure(method, iso, cone, prep, eval, single);
+    std::printf("%-26s %12.1f %12.1f %12.1f %12.1f\n", "cone 10° (compact, ς^4)", prep, eval, prep + eval, single);
   }
   std::printf("(checksum %.6g)\n", checksum);
   return haze::cli::exit_ok;
