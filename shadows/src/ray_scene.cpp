@@ -47,6 +47,22 @@ RTCRay single_ray(const Ray& ray, double t_min, double t_max) {
   return r;
 }
 
+// Lane i of a 16-wide Embree ray (single precision, all masks on, id = i).
+void set_lane(RTCRay16& r, int i, Vec3 origin, Vec3 dir, float t_near, float t_far) {
+  r.org_x[i] = static_cast<float>(origin.x);
+  r.org_y[i] = static_cast<float>(origin.y);
+  r.org_z[i] = static_cast<float>(origin.z);
+  r.dir_x[i] = static_cast<float>(dir.x);
+  r.dir_y[i] = static_cast<float>(dir.y);
+  r.dir_z[i] = static_cast<float>(dir.z);
+  r.tnear[i] = t_near;
+  r.tfar[i] = t_far;
+  r.time[i] = 0;
+  r.mask[i] = 0xffffffffu;
+  r.id[i] = static_cast<unsigned>(i);
+  r.flags[i] = 0;
+}
+
 }  // namespace
 
 struct RayScene::Impl {
@@ -167,20 +183,10 @@ void RayScene::occluded_packet(Vec3 origin, const Vec3* dirs, const double* t_fa
   alignas(64) int valid[16];
   for (int i = 0; i < 16; ++i) {
     const bool on = i < n;
-    r.org_x[i] = static_cast<float>(origin.x);
-    r.org_y[i] = static_cast<float>(origin.y);
-    r.org_z[i] = static_cast<float>(origin.z);
-    r.dir_x[i] = on ? static_cast<float>(dirs[i].x) : 0.f;
-    r.dir_y[i] = on ? static_cast<float>(dirs[i].y) : 0.f;
-    r.dir_z[i] = on ? static_cast<float>(dirs[i].z) : 1.f;
     const bool clear = on && t_far[i] > t_near;
     valid[i] = clear ? -1 : 0;
-    r.tnear[i] = static_cast<float>(t_near);
-    r.tfar[i] = clear ? to_float_far(t_far[i]) : 0.f;
-    r.time[i] = 0;
-    r.mask[i] = 0xffffffffu;
-    r.id[i] = static_cast<unsigned>(i);
-    r.flags[i] = 0;
+    set_lane(r, i, origin, on ? dirs[i] : Vec3{0, 0, 1}, static_cast<float>(t_near),
+             clear ? to_float_far(t_far[i]) : 0.f);
   }
   rtcOccluded16(valid, m_impl->scene, &context, &r);
   for (int i = 0; i < n; ++i) blocked[i] = valid[i] != 0 && r.tfar[i] < 0;
@@ -253,18 +259,8 @@ void RayScene::all_crossings_packet(const Ray* rays, const double* t_min, const 
     const bool on = i < n && t_max[i] >= t_min[i];
     const Ray& ray = rays[i < n ? i : 0];
     valid[i] = on ? -1 : 0;
-    r.org_x[i] = static_cast<float>(ray.origin.x);
-    r.org_y[i] = static_cast<float>(ray.origin.y);
-    r.org_z[i] = static_cast<float>(ray.origin.z);
-    r.dir_x[i] = static_cast<float>(ray.dir.x);
-    r.dir_y[i] = static_cast<float>(ray.dir.y);
-    r.dir_z[i] = static_cast<float>(ray.dir.z);
-    r.tnear[i] = on ? static_cast<float>(t_min[i]) : 0.f;
-    r.tfar[i] = on ? to_float_far(t_max[i]) : 0.f;
-    r.time[i] = 0;
-    r.mask[i] = 0xffffffffu;
-    r.id[i] = static_cast<unsigned>(i);
-    r.flags[i] = 0;
+    set_lane(r, i, ray.origin, ray.dir, on ? static_cast<float>(t_min[i]) : 0.f,
+             on ? to_float_far(t_max[i]) : 0.f);
   }
   rtcOccluded16(valid, m_impl->scene, &context.base, &r);
 }
@@ -279,18 +275,7 @@ void RayScene::intersect_packet(const Ray* rays, int n, Hit* hits) const {
     const bool on = i < n;
     valid[i] = on ? -1 : 0;
     const Ray& r = rays[on ? i : 0];
-    rh.ray.org_x[i] = static_cast<float>(r.origin.x);
-    rh.ray.org_y[i] = static_cast<float>(r.origin.y);
-    rh.ray.org_z[i] = static_cast<float>(r.origin.z);
-    rh.ray.dir_x[i] = static_cast<float>(r.dir.x);
-    rh.ray.dir_y[i] = static_cast<float>(r.dir.y);
-    rh.ray.dir_z[i] = static_cast<float>(r.dir.z);
-    rh.ray.tnear[i] = 0;
-    rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
-    rh.ray.time[i] = 0;
-    rh.ray.mask[i] = 0xffffffffu;
-    rh.ray.id[i] = static_cast<unsigned>(i);
-    rh.ray.flags[i] = 0;
+    set_lane(rh.ray, i, r.origin, r.dir, 0.f, std::numeric_limits<float>::infinity());
     rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
