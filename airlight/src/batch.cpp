@@ -40,6 +40,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -355,6 +356,13 @@ struct GaussLegendre12 {
 struct Work {
   const BatchRay* ray;
   BatchScratch* scratch;
+  // Per-lane mode (BatchRay::lane_h set): this vector's geometry and γ (k-major, lanes wide).
+  const double* h = nullptr;
+  const double* x_h = nullptr;
+  const double* x_h_lo = nullptr;
+  const double* log_h = nullptr;
+  const double* gamma_re = nullptr;
+  const double* gamma_im = nullptr;
 };
 
 // One vector of lanes; out and scalar are arrays of Lanes(d) entries.
@@ -367,16 +375,27 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0), two = hn::Set(d, 2.0);
   const V inf = hn::Set(d, std::numeric_limits<double>::infinity());
   const V sig = hn::Load(d, sig_p), t0 = hn::Load(d, t0_p), t1 = hn::Load(d, t1_p);
-  const V h = hn::Set(d, ray.h);
+  // The ray's values, or each lane's own (per-lane mode).
+  const bool per_lane = w.h != nullptr;
+  const V h = per_lane ? hn::Load(d, w.h) : hn::Set(d, ray.h);
+  const V x_h = per_lane ? hn::Load(d, w.x_h) : hn::Set(d, ray.x_h);
+  const V x_h_lo = per_lane ? hn::Load(d, w.x_h_lo) : hn::Set(d, ray.x_h_lo);
+  const V log_h = per_lane ? hn::Load(d, w.log_h) : hn::Set(d, ray.log_h);
+  const auto gamma_re = [&](int k) {
+    return per_lane ? hn::Load(d, w.gamma_re + static_cast<std::size_t>(k) * lanes) : hn::Set(d, ray.gamma_re[k]);
+  };
+  const auto gamma_im = [&](int k) {
+    return per_lane ? hn::Load(d, w.gamma_im + static_cast<std::size_t>(k) * lanes) : hn::Set(d, ray.gamma_im[k]);
+  };
   // segment_ends.
   const M valid = hn::Gt(t1, t0);
   const M t1_inf = hn::Eq(t1, inf);
   const V t1f = hn::IfThenElse(t1_inf, t0, t1);
   V va, sa, vb, sb;
-  VOfU(d, UOfT(d, t0, hn::Set(d, ray.x_h), hn::Set(d, ray.x_h_lo), h), va, sa);
-  VOfU(d, UOfT(d, t1f, hn::Set(d, ray.x_h), hn::Set(d, ray.x_h_lo), h), vb, sb);
+  VOfU(d, UOfT(d, t0, x_h, x_h_lo, h), va, sa);
+  VOfU(d, UOfT(d, t1f, x_h, x_h_lo, h), vb, sb);
   const V H = hn::Mul(sig, h);
-  const V log_prefactor = hn::Sub(hn::Neg(hn::Mul(sig, hn::Add(t0, hn::Mul(h, sa)))), hn::Set(d, ray.log_h));
+  const V log_prefactor = hn::Sub(hn::Neg(hn::Mul(sig, hn::Add(t0, hn::Mul(h, sa)))), log_h);
   const V du = hn::Div(hn::Sub(t1f, t0), h);
   const V ssum = hn::Add(sa, sb);
   V dv = hn::Mul(du, hn::Add(hn::Div(va, ssum), hn::Div(vb, ssum)));
@@ -441,11 +460,11 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
         ek = CMul(ek, e);
       }
     }
-    sum_short = hn::Mul(hn::Set(d, ray.gamma_re[0]), hn::LoadU(d, mom.data()));
+    sum_short = hn::Mul(gamma_re(0), hn::LoadU(d, mom.data()));
     for (int k = 1; k <= n; ++k) {
       const double* mk = mom.data() + 2 * lanes * k;
-      sum_short = hn::Add(sum_short, hn::Mul(two, hn::Sub(hn::Mul(hn::Set(d, ray.gamma_re[k]), hn::LoadU(d, mk)),
-                                                          hn::Mul(hn::Set(d, ray.gamma_im[k]), hn::LoadU(d, mk + lanes)))));
+      sum_short = hn::Add(sum_short, hn::Mul(two, hn::Sub(hn::Mul(gamma_re(k), hn::LoadU(d, mk)),
+                                                          hn::Mul(gamma_im(k), hn::LoadU(d, mk + lanes)))));
     }
   }
   if (!hn::AllFalse(d, work)) {
@@ -486,13 +505,13 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
     const C s1a = s1[0], s1b = s1[1];
     const C j1 = CSub(s1a, CScale(s1b, fb));
     const V m0 = hn::Mul(two, j1.im);
-    const V g0 = hn::Set(d, ray.gamma_re[0]);
+    const V g0 = gamma_re(0);
     sum = hn::Mul(g0, m0);
     if (n >= 1) {
       const End a = EndAt(d, va), b = EndAt(d, vb);
       const V wb = hn::Mul(b.one_minus_sin, fb), wa = a.one_minus_sin;
       auto gamma_term = [&](int k, C m) {  // 2 Re(γ_k M_k)
-        return hn::Mul(two, hn::Sub(hn::Mul(hn::Set(d, ray.gamma_re[k]), m.re), hn::Mul(hn::Set(d, ray.gamma_im[k]), m.im)));
+        return hn::Mul(two, hn::Sub(hn::Mul(gamma_re(k), m.re), hn::Mul(gamma_im(k), m.im)));
       };
       V sum_forward = sum, sum_olver = sum;
       if (!hn::AllFalse(d, forward)) {
@@ -613,9 +632,30 @@ void ClosedFormBatch(const BatchRay& ray, const double* HWY_RESTRICT sigma_t, co
                      unsigned char* HWY_RESTRICT scalar, BatchScratch& scratch) {
   const D d;
   const std::size_t lanes = hn::Lanes(d);
-  const Work w{&ray, &scratch};
+  Work w{&ray, &scratch};
   HWY_ALIGN double bs[kMaxLanes], b0[kMaxLanes], b1[kMaxLanes], bo[kMaxLanes];
+  HWY_ALIGN double bh[kMaxLanes], bxh[kMaxLanes], bxl[kMaxLanes], blh[kMaxLanes];
   unsigned char bf[kMaxLanes];
+  const bool per_lane = ray.lane_h != nullptr;
+  const std::size_t terms = static_cast<std::size_t>(ray.order) + 1;
+  double* gre = nullptr;
+  double* gim = nullptr;
+  if (per_lane) {
+    // γ of one vector, k-major: re[k·lanes + j], then im; 64-byte aligned via the offset.
+    if (scratch.gamma.size() < 2 * terms * lanes + 8) scratch.gamma.resize(2 * terms * lanes + 8);
+    double* base = scratch.gamma.data();
+    while (reinterpret_cast<std::uintptr_t>(base) % (lanes * sizeof(double)) != 0 &&
+           base < scratch.gamma.data() + 8)
+      ++base;
+    w.h = bh;
+    w.x_h = bxh;
+    w.x_h_lo = bxl;
+    w.log_h = blh;
+    gre = base;
+    gim = base + terms * lanes;
+    w.gamma_re = gre;
+    w.gamma_im = gim;
+  }
   for (std::size_t i = 0; i < count; i += lanes) {
     // Each vector through aligned buffers; a short last vector repeats its last lane.
     const std::size_t n = std::min(lanes, count - i);
@@ -624,6 +664,16 @@ void ClosedFormBatch(const BatchRay& ray, const double* HWY_RESTRICT sigma_t, co
       bs[j] = sigma_t[src];
       b0[j] = t0[src];
       b1[j] = t1[src];
+      if (per_lane) {
+        bh[j] = ray.lane_h[src];
+        bxh[j] = ray.lane_x_h[src];
+        bxl[j] = ray.lane_x_h_lo[src];
+        blh[j] = ray.lane_log_h[src];
+        for (std::size_t k = 0; k < terms; ++k) {
+          gre[k * lanes + j] = ray.lane_gamma_re[k * count + src];
+          gim[k * lanes + j] = ray.lane_gamma_im[k * count + src];
+        }
+      }
     }
     SegmentChunk(w, bs, b0, b1, bo, bf);
     for (std::size_t j = 0; j < n; ++j) {

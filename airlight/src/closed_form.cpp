@@ -240,3 +240,83 @@ void ClosedFormMethod::evaluate_batch(double sigma_t, std::span<const double> t0
 }
 
 }  // namespace haze::airlight
+
+namespace haze::airlight {
+
+void ClosedFormRayBatch::clear() {
+  m_rays.clear();
+  m_ray_gamma.clear();
+  m_ray_of.clear();
+  m_sigma.clear();
+  m_t0.clear();
+  m_t1.clear();
+  m_prepared = -1;
+}
+
+int ClosedFormRayBatch::add_ray(const RayLightGeometry& geometry, const CosinePolynomial& phase,
+                                const CosinePolynomial& distribution) {
+  m_phase = &phase;
+  m_distribution = &distribution;
+  m_method.prepare(geometry, phase, distribution);
+  m_prepared = static_cast<int>(m_rays.size());
+  m_rays.push_back(geometry);
+  m_order = m_method.total_order();
+  for (const auto& g : m_method.gamma()) m_ray_gamma.push_back(g.real());
+  for (const auto& g : m_method.gamma()) m_ray_gamma.push_back(g.imag());
+  return m_prepared;
+}
+
+void ClosedFormRayBatch::add_lane(int ray, double sigma_t, double t0, double t1) {
+  m_ray_of.push_back(ray);
+  m_sigma.push_back(sigma_t);
+  m_t0.push_back(t0);
+  m_t1.push_back(t1);
+}
+
+std::span<const double> ClosedFormRayBatch::evaluate() {
+  const std::size_t count = m_ray_of.size();
+  const std::size_t terms = static_cast<std::size_t>(m_order) + 1;
+  m_h.resize(count);
+  m_x_h.resize(count);
+  m_x_h_lo.resize(count);
+  m_log_h.resize(count);
+  m_gamma_re.resize(terms * count);
+  m_gamma_im.resize(terms * count);
+  m_out.resize(count);
+  m_scalar.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const RayLightGeometry& g = m_rays[m_ray_of[i]];
+    m_h[i] = g.h;
+    m_x_h[i] = g.x_h;
+    m_x_h_lo[i] = g.x_h_lo;
+    m_log_h[i] = std::log(g.h);  // as prepare() computes it for BatchRay::log_h
+    const double* gamma = &m_ray_gamma[2 * terms * m_ray_of[i]];
+    for (std::size_t k = 0; k < terms; ++k) {
+      m_gamma_re[k * count + i] = gamma[k];
+      m_gamma_im[k * count + i] = gamma[terms + k];
+    }
+  }
+  BatchRay ray;
+  ray.order = m_order;
+  ray.lane_h = m_h.data();
+  ray.lane_x_h = m_x_h.data();
+  ray.lane_x_h_lo = m_x_h_lo.data();
+  ray.lane_log_h = m_log_h.data();
+  ray.lane_gamma_re = m_gamma_re.data();
+  ray.lane_gamma_im = m_gamma_im.data();
+  if (count > 0)
+    closed_form_batch(ray, m_sigma.data(), m_t0.data(), m_t1.data(), count, m_out.data(),
+                      m_scalar.data(), m_scratch);
+  // Lanes on the routes the kernels leave out, by the scalar path of their own ray.
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!m_scalar[i]) continue;
+    if (m_prepared != m_ray_of[i]) {
+      m_method.prepare(m_rays[m_ray_of[i]], *m_phase, *m_distribution);
+      m_prepared = m_ray_of[i];
+    }
+    m_out[i] = m_method.evaluate(m_sigma[i], m_t0[i], m_t1[i]);
+  }
+  return {m_out.data(), count};
+}
+
+}  // namespace haze::airlight

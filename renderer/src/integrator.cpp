@@ -59,6 +59,7 @@ Integrator::Integrator(const Scene& scene, const std::string& method, const std:
   } else {
     make_segment_method(method);  // validates the name now, not in a worker thread
     m_factory = [method] { return make_segment_method(method); };
+    m_closed_form = method == "closed-form";
   }
 }
 
@@ -186,6 +187,53 @@ void Integrator::add_medium(const Ray& ray, std::size_t li,
   }
 }
 
+void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
+                                   std::vector<shadows::Interval>* const* intervals,
+                                   TraceState& state, RaySample* out) const {
+  const Medium& medium = m_scene.medium;
+  const Rgb sigma_t = medium.sigma_t();
+  const PointLight& light = m_scene.lights[li];
+  for (int i = 0; i < n; ++i) out[i].lit_intervals += static_cast<int>(intervals[i]->size());
+  // The distinct σt of the lit channels, as in add_medium.
+  int group[3] = {-1, -1, -1};
+  double distinct[3];
+  int n_distinct = 0;
+  for (int c = 0; c < 3; ++c) {
+    if (!(medium.sigma_s[c] > 0 && light.intensity[c] > 0)) continue;
+    for (int k = 0; k < n_distinct && group[c] < 0; ++k)
+      if (distinct[k] == sigma_t[c]) group[c] = k;
+    if (group[c] < 0) distinct[group[c] = n_distinct++] = sigma_t[c];
+  }
+  if (n_distinct == 0) return;
+  const al::CosinePolynomial& phase = medium.phase.pieces()[0].poly;
+  const al::CosinePolynomial& distribution = light.distribution.pieces()[0].poly;
+  al::ClosedFormRayBatch& batch = state.ray_batch;
+  batch.clear();
+  state.ray_lane_start.assign(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    const std::vector<shadows::Interval>& iv = *intervals[i];
+    state.ray_lane_start[i] = batch.lanes();
+    if (iv.empty()) continue;
+    const int r = batch.add_ray(
+        al::ray_light_geometry(rays[i].origin, rays[i].dir, light.position, light.axis), phase,
+        distribution);
+    for (int k = 0; k < n_distinct; ++k)
+      for (const auto& v : iv) batch.add_lane(r, distinct[k], v.t0, v.t1);
+  }
+  const std::span<const double> a_out = batch.evaluate();
+  for (int i = 0; i < n; ++i) {
+    const std::size_t n_iv = intervals[i]->size();
+    if (n_iv == 0) continue;
+    const std::size_t start = state.ray_lane_start[i];
+    for (int c = 0; c < 3; ++c) {
+      if (group[c] < 0) continue;
+      double a = 0;
+      for (std::size_t j = 0; j < n_iv; ++j) a += a_out[start + group[c] * n_iv + j];
+      out[i].medium[c] += medium.sigma_s[c] * light.intensity[c] * a;
+    }
+  }
+}
+
 RaySample Integrator::trace(const Ray& ray, TraceState& state) const {
   RaySample s;
   const shadows::Hit hit = m_rays.intersect(ray);
@@ -224,11 +272,14 @@ void Integrator::trace_packet(const Ray* rays, int n, TraceState& state, RaySamp
   for (std::size_t li = 0; li < lights; ++li) {
     const PointLight& light = m_scene.lights[li];
     m_shadows->lit_intervals_packet(rays, t_s, n, light.position, outs);
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n; ++i)
       shadow_stats(rays[i], light.position, t_s[i], *outs[i], state.packet_lit_fraction[i * lights + li],
                    state.packet_boundaries[i * lights + li]);
-      add_medium(rays[i], li, *outs[i], state, out[i]);
-    }
+    // The closed form on plain polynomials: one SIMD batch over all the packet's rays.
+    if (m_closed_form && m_scene.medium.phase.is_polynomial() && light.distribution.is_polynomial())
+      add_medium_packet(rays, n, li, outs, state, out);
+    else
+      for (int i = 0; i < n; ++i) add_medium(rays[i], li, *outs[i], state, out[i]);
     if (!packet_surface) continue;
     // The surface points' shadow rays towards this light (RayScene::segment_occluded's test).
     Vec3 dirs[P];

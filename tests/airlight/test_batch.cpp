@@ -17,6 +17,7 @@
 //    trivially.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -375,3 +376,64 @@ TEST(Batch, ExtremeInputsStayFinite) {
 }
 
 }  // namespace
+
+// ClosedFormRayBatch (the renderer's block path): lanes of up to 40 rays of one light in one
+// call, against each ray's own ClosedFormMethod::evaluate_batch. Each lane runs the kernel's
+// arithmetic on its own values, so the two agree to rounding differences between the 4-lane
+// (AVX2) and 8-lane kernels only: required within 1e-14 of the segment bound on every lane,
+// and the cross-ray values finite.
+TEST(Batch, LanesOfManyRaysMatchEachRaysOwnBatch) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> uni(0, 1);
+  auto unit = [&] {
+    const double z = 2 * uni(rng) - 1, p = 2 * M_PI * uni(rng), r = std::sqrt(1 - z * z);
+    return al::Vec3{r * std::cos(p), r * std::sin(p), z};
+  };
+  al::ClosedFormMethod own;
+  al::ClosedFormRayBatch batch;
+  std::size_t lanes = 0, exact = 0;
+  double worst = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int light_order = std::array{0, 2, 4, 10, 24, 64}[trial % 6];
+    std::vector<double> b(light_order + 1);
+    for (int k = 0; k <= light_order; ++k) b[k] = (2 * k + 1) * std::pow(0.8, k) * (uni(rng) + 0.5);
+    const auto light = al::distribution::legendre(b);
+    const auto phase = trial % 2 ? al::phase::rayleigh() : al::phase::isotropic();
+    const al::Vec3 lpos{10 * uni(rng) - 5, 10 * uni(rng) - 5, 10 * uni(rng) - 5};
+    const al::Vec3 axis = unit();
+    const int rays = 1 + static_cast<int>(uni(rng) * 40);
+    batch.clear();
+    struct Lane { al::RayLightGeometry g; double sig, t0, t1; };
+    std::vector<Lane> expected_in;
+    for (int r = 0; r < rays; ++r) {
+      const al::Vec3 eye{4 * uni(rng) - 2, 4 * uni(rng) - 2, 4 * uni(rng) - 2};
+      const auto g = al::ray_light_geometry(eye, unit(), lpos, axis);
+      const int id = batch.add_ray(g, phase, light);
+      const int n = 1 + static_cast<int>(uni(rng) * 3);
+      for (const double sig : {0.0, 0.05, 0.3 * uni(rng), 2.0 * uni(rng)})  // σt = 0: scalar route
+        for (int i = 0; i < n; ++i) {
+          const double a = 20 * uni(rng), len = uni(rng) < 0.2 ? inf : 20 * uni(rng);
+          batch.add_lane(id, sig, a, a + len);
+          expected_in.push_back({g, sig, a, a + len});
+        }
+    }
+    const std::span<const double> got = batch.evaluate();
+    ASSERT_EQ(got.size(), expected_in.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const Lane& l = expected_in[i];
+      own.prepare(l.g, phase, light);
+      double want = 0;
+      own.evaluate_batch(std::span<const double>(&l.sig, 1), std::span<const double>(&l.t0, 1),
+                         std::span<const double>(&l.t1, 1), std::span<double>(&want, 1));
+      ASSERT_TRUE(std::isfinite(got[i]));
+      const double bound = al::segment_bound(l.g, l.sig, l.t0, l.t1, max_abs(phase), max_abs(light));
+      const double e = bound > 0 ? std::abs(got[i] - want) / bound : std::abs(got[i] - want);
+      worst = std::max(worst, e);
+      exact += got[i] == want;
+      ++lanes;
+      EXPECT_LE(e, 1e-14) << "trial " << trial << " lane " << i << ": " << got[i] << " vs " << want;
+    }
+  }
+  std::printf("  cross-ray batch: %zu lanes, %zu bit for bit equal to their own ray's batch, worst %.2e of B\n",
+              lanes, exact, worst);
+}

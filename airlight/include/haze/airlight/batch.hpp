@@ -34,12 +34,24 @@ struct BatchRay {
   int order = 0;      // total order N
   const double* gamma_re = nullptr;  // Re γ_k, k = 0..N
   const double* gamma_im = nullptr;  // Im γ_k
+  // Lanes of different rays (of one light, one phase and distribution, so one order N): when
+  // lane_h is set, lane i of a call with `count` lanes uses h = lane_h[i], x_h = lane_x_h[i]
+  // + lane_x_h_lo[i], log h = lane_log_h[i] and γ_k = lane_gamma_re[k·count + i] +
+  // i·lane_gamma_im[k·count + i] instead of the fields above (each lane computes exactly what
+  // it would in a call of its own ray).
+  const double* lane_h = nullptr;
+  const double* lane_x_h = nullptr;
+  const double* lane_x_h_lo = nullptr;
+  const double* lane_log_h = nullptr;
+  const double* lane_gamma_re = nullptr;
+  const double* lane_gamma_im = nullptr;
 };
 
 // Scratch reused between calls (grows on the first calls only).
 struct BatchScratch {
   std::vector<double> olver;    // Olver's elimination coefficients, per step and lane
   std::vector<double> moments;  // moments M_1..M_N of the Olver lanes
+  std::vector<double> gamma;    // per-lane mode: one vector's γ_k, k-major (re, then im)
 };
 
 // For i < count: out[i] = A(t0[i], t1[i]) of method.hpp at extinction sigma_t[i] (≥ 0, with

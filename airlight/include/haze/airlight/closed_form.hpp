@@ -1,6 +1,7 @@
 #pragma once
 // haze's closed-form segment integral ("closed-form", the default method).
 #include <complex>
+#include <span>
 #include <vector>
 
 #include "haze/airlight/batch.hpp"
@@ -60,6 +61,40 @@ class ClosedFormMethod final : public SegmentMethod {
   std::vector<unsigned char> m_lane_scalar;
   std::vector<double> m_lane_sigma;
   MomentRoute m_last_route = MomentRoute::forward;
+};
+
+// The closed form batched across rays: the lanes of one call come from several rays of one
+// light (one phase function and one distribution), so that a block of camera rays with one
+// or two lit intervals each still fills the SIMD vectors (batch.hpp, BatchRay's per-lane
+// mode). Each ray is prepared once; every lane returns what ClosedFormMethod::evaluate_batch
+// would for its own ray. No allocation once the buffers have grown.
+class ClosedFormRayBatch {
+ public:
+  // Drops the rays and lanes of the last batch.
+  void clear();
+  // Prepares one ray; phase and distribution must be the same for every ray of the batch and
+  // outlive evaluate(). Returns the ray's index.
+  int add_ray(const RayLightGeometry& geometry, const CosinePolynomial& phase,
+              const CosinePolynomial& distribution);
+  // A lane of ray `ray`: A(t0, t1) at extinction sigma_t.
+  void add_lane(int ray, double sigma_t, double t0, double t1);
+  std::size_t lanes() const { return m_ray_of.size(); }
+  // Evaluates every lane; element i belongs to the i-th add_lane() call.
+  std::span<const double> evaluate();
+
+ private:
+  ClosedFormMethod m_method;
+  const CosinePolynomial* m_phase = nullptr;
+  const CosinePolynomial* m_distribution = nullptr;
+  int m_order = 0;
+  int m_prepared = -1;  // the ray m_method was last prepared for
+  std::vector<RayLightGeometry> m_rays;
+  std::vector<double> m_ray_gamma;  // per ray: Re γ_0..γ_N, then Im γ_0..γ_N
+  std::vector<int> m_ray_of;
+  std::vector<double> m_sigma, m_t0, m_t1, m_h, m_x_h, m_x_h_lo, m_log_h, m_gamma_re, m_gamma_im,
+      m_out;
+  std::vector<unsigned char> m_scalar;
+  BatchScratch m_scratch;
 };
 
 // Trigonometric coefficients c_0..c_n (c_{-k} = conj c_k) of the real trigonometric polynomial

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "haze/airlight/closed_form.hpp"
 #include "haze/airlight/method.hpp"
 #include "haze/airlight/piecewise.hpp"
 #include "haze/renderer/scene.hpp"
@@ -103,6 +104,10 @@ struct TraceState {
   std::array<std::vector<shadows::Interval>, shadows::RayScene::packet_size> packet_intervals;
   std::vector<double> packet_lit_fraction;
   std::vector<int> packet_boundaries;
+  // trace_packet() with the closed form and plain polynomials: the lanes of all the packet's
+  // rays for one light in one SIMD batch.
+  airlight::ClosedFormRayBatch ray_batch;
+  std::vector<std::size_t> ray_lane_start;
 };
 
 class Integrator {
@@ -155,12 +160,18 @@ class Integrator {
   void add_medium(const shadows::Ray& ray, std::size_t li,
                   const std::vector<shadows::Interval>& intervals, TraceState& state,
                   RaySample& s) const;
+  // add_medium for the n rays of a packet at once (the closed form batched across the rays);
+  // only for plain polynomial phase and distribution with the closed-form method.
+  void add_medium_packet(const shadows::Ray* rays, int n, std::size_t li,
+                         std::vector<shadows::Interval>* const* intervals, TraceState& state,
+                         RaySample* out) const;
 
   const Scene& m_scene;
   shadows::RayScene m_rays;
   std::unique_ptr<shadows::ShadowMethod> m_shadows;
   std::function<std::unique_ptr<airlight::SegmentMethod>()> m_factory;
   bool m_mc = false;
+  bool m_closed_form = false;  // the segment method is "closed-form" (cross-ray batching)
   // Camera frame.
   Vec3 m_eye, m_forward, m_right, m_up;
   double m_tan_half = 0;
