@@ -79,10 +79,16 @@ std::vector<Sample> make_samples(std::size_t n) {
 // sample's segment cut in equal pieces) times three colour channels (σt = 0.08, 0.12, 0.18):
 // evaluate() per interval and channel, or one evaluate_batch() over all of them. The rate
 // counts channel-segments (one interval in one channel) per second, prepare included.
-double airlight_rate(bool batched, const Mode& mode, const std::vector<Sample>& samples,
+// How the lanes are evaluated: one evaluate() per lane, one evaluate_batch() per (ray, light),
+// or one ClosedFormRayBatch over 16 rays (the renderer's 4×4 pixel blocks).
+enum class Path { scalar, batched, rays };
+
+double airlight_rate(Path path, const Mode& mode, const std::vector<Sample>& samples,
                      const std::vector<al::RayLightGeometry>& geo, int intervals, double seconds,
                      double& checksum) {
+  const bool batched = path == Path::batched;
   al::ClosedFormMethod method;
+  al::ClosedFormRayBatch rays;
   const double sigma[3] = {0.08, 0.12, 0.18};
   const std::size_t lanes = 3 * static_cast<std::size_t>(intervals);
   std::vector<double> sig(lanes), t0(lanes), t1(lanes), out(lanes);
@@ -95,7 +101,21 @@ double airlight_rate(bool batched, const Mode& mode, const std::vector<Sample>& 
   const double start = cpu_seconds();
   std::size_t count = 0;
   double elapsed = 0, sum = 0;
-  while (elapsed < seconds) {
+  while (elapsed < seconds && path == Path::rays) {
+    for (std::size_t i0 = 0; i0 < samples.size(); i0 += 16) {
+      rays.clear();
+      for (std::size_t i = i0; i < std::min(samples.size(), i0 + 16); ++i) {
+        const int r = rays.add_ray(geo[i], mode.phase, mode.light);
+        const double a = samples[i].t0, len = (samples[i].t1 - a) / intervals;
+        for (int j = 0; j < intervals; ++j)
+          for (int c = 0; c < 3; ++c) rays.add_lane(r, sigma[c], a + j * len, a + (j + 1) * len);
+      }
+      for (double x : rays.evaluate()) sum += x;
+      count += rays.lanes();
+    }
+    elapsed = cpu_seconds() - start;
+  }
+  while (elapsed < seconds && path != Path::rays) {
     for (std::size_t i = 0; i < samples.size(); ++i) {
       method.prepare(geo[i], mode.phase, mode.light);
       const double a = samples[i].t0, len = (samples[i].t1 - a) / intervals;
@@ -121,13 +141,13 @@ double airlight_rate(bool batched, const Mode& mode, const std::vector<Sample>& 
 
 // Total rate of `threads` threads running airlight_rate at once (each rate per second of that
 // thread's CPU time, so the sum is the throughput of `threads` cores when they are not shared).
-double airlight_throughput(bool batched, const Mode& mode, const std::vector<Sample>& samples,
+double airlight_throughput(Path path, const Mode& mode, const std::vector<Sample>& samples,
                            const std::vector<al::RayLightGeometry>& geo, int intervals,
                            double seconds, int threads, double& checksum) {
   std::vector<double> rate(threads), sums(threads);
   std::vector<std::thread> pool;
   for (int i = 0; i < threads; ++i)
-    pool.emplace_back([&, i] { rate[i] = airlight_rate(batched, mode, samples, geo, intervals, seconds, sums[i]); });
+    pool.emplace_back([&, i] { rate[i] = airlight_rate(path, mode, samples, geo, intervals, seconds, sums[i]); });
   for (auto& th : pool) th.join();
   double total = 0;
   for (int i = 0; i < threads; ++i) {
@@ -164,18 +184,20 @@ int run_bench_airlight(double seconds, int max_threads, int intervals) {
               "(ray, light) = %d lanes per batch; SIMD target %s (%zu lanes of double); %.2f s per "
               "measurement\n",
               samples.size(), intervals, 3 * intervals, al::simd_target_name(), al::batch_lanes(), seconds);
-  std::printf("%-32s %5s %7s %13s %13s %8s %10s %10s %8s\n", "mode", "order", "threads",
-              "scalar Mseg/s", "batch Mseg/s", "speed-up", "haze fps", "paper fps", "ratio");
+  std::printf("%-32s %5s %7s %13s %13s %8s %13s %10s %10s %8s\n", "mode", "order", "threads",
+              "scalar Mseg/s", "batch Mseg/s", "speed-up", "16 rays Mseg/s", "haze fps", "paper fps", "ratio");
   double checksum = 0;
   for (const auto& mode : modes) {
     for (int threads = 1; threads <= max_threads; ++threads) {
-      const double scalar = airlight_throughput(false, mode, samples, geo, intervals, seconds, threads, checksum);
-      const double batch = airlight_throughput(true, mode, samples, geo, intervals, seconds, threads, checksum);
-      // One frame: 768² pixels, one lit segment per pixel in each of 3 channels.
-      const double fps = batch / (3.0 * 768.0 * 768.0);
-      std::printf("%-32s %5d %7d %13.2f %13.2f %8.2f %10.2f", mode.name.c_str(),
+      const double scalar = airlight_throughput(Path::scalar, mode, samples, geo, intervals, seconds, threads, checksum);
+      const double batch = airlight_throughput(Path::batched, mode, samples, geo, intervals, seconds, threads, checksum);
+      const double block = airlight_throughput(Path::rays, mode, samples, geo, intervals, seconds, threads, checksum);
+      // One frame: 768² pixels, one lit segment per pixel in each of 3 channels, at the rate of
+      // the renderer's path (lanes of 16 rays per call).
+      const double fps = block / (3.0 * 768.0 * 768.0);
+      std::printf("%-32s %5d %7d %13.2f %13.2f %8.2f %13.2f %10.2f", mode.name.c_str(),
                   mode.phase.order() + mode.light.order(), threads, scalar * 1e-6, batch * 1e-6,
-                  batch / scalar, fps);
+                  batch / scalar, block * 1e-6, fps);
       if (mode.paper_fps > 0)
         std::printf(" %10.2f %8.2f\n", mode.paper_fps, fps / mode.paper_fps);
       else
@@ -184,7 +206,8 @@ int run_bench_airlight(double seconds, int max_threads, int intervals) {
   }
   std::printf("Mseg/s: million channel-segments (one lit interval in one colour channel) per second of "
               "thread CPU time (summed over threads; load average %.1f at the start), prepare() per (ray, light) "
-              "included.\nhaze fps = batched rate / (3 x 768 x 768); ratio = "
+              "included.\n16 rays: the lanes of 16 rays (of different geometry, one phase and light) in one SIMD call, as the renderer\n"
+              "evaluates a 4x4 pixel block. haze fps = 16-ray rate / (3 x 768 x 768); ratio = "
               "haze fps / paper fps (GTX 280, Table 4, each channel computed separately).\n(checksum %.6g)\n",
               load, checksum);
   return haze::cli::exit_ok;
