@@ -50,6 +50,24 @@ int strata_columns(int n) {
   return std::max(gx, 1);
 }
 
+// The colour channels a light lights in the medium (σs > 0 and I > 0), grouped by their σt:
+// group[c] is channel c's index among the distinct values (−1 if it is dark), so channels of
+// equal extinction share their segment integrals.
+struct ChannelGroups {
+  int group[3] = {-1, -1, -1};
+  double distinct[3] = {0, 0, 0};
+  int count = 0;
+  ChannelGroups(const Medium& medium, const PointLight& light) {
+    const Rgb sigma_t = medium.sigma_t();
+    for (int c = 0; c < 3; ++c) {
+      if (!(medium.sigma_s[c] > 0 && light.intensity[c] > 0)) continue;
+      for (int k = 0; k < count && group[c] < 0; ++k)
+        if (distinct[k] == sigma_t[c]) group[c] = k;
+      if (group[c] < 0) distinct[group[c] = count++] = sigma_t[c];
+    }
+  }
+};
+
 }  // namespace
 
 Integrator::Integrator(const Scene& scene, const std::string& method, const std::string& shadows)
@@ -147,7 +165,6 @@ void Integrator::add_medium(const Ray& ray, std::size_t li,
   s.lit_intervals += static_cast<int>(intervals.size());
   if (intervals.empty()) return;
   const Medium& medium = m_scene.medium;
-  const Rgb sigma_t = medium.sigma_t();
   const PointLight& light = m_scene.lights[li];
   bool any = false;
   for (int c = 0; c < 3; ++c) any = any || (medium.sigma_s[c] > 0 && light.intensity[c] > 0);
@@ -158,15 +175,10 @@ void Integrator::add_medium(const Ray& ray, std::size_t li,
   state.method->prepare(g, medium.phase, light.distribution);
   // One batch for every (distinct σt of a lit channel, lit interval) pair: SIMD lanes of
   // the closed form (batch.hpp), equal to per-interval evaluate() up to rounding.
-  int group[3] = {-1, -1, -1};  // channel -> index of its σt among the distinct ones
-  double distinct[3];
-  int n_distinct = 0;
-  for (int c = 0; c < 3; ++c) {
-    if (!(medium.sigma_s[c] > 0 && light.intensity[c] > 0)) continue;
-    for (int k = 0; k < n_distinct && group[c] < 0; ++k)
-      if (distinct[k] == sigma_t[c]) group[c] = k;
-    if (group[c] < 0) distinct[group[c] = n_distinct++] = sigma_t[c];
-  }
+  const ChannelGroups groups(medium, light);
+  const int* group = groups.group;
+  const double* distinct = groups.distinct;
+  const int n_distinct = groups.count;
   const std::size_t n_iv = intervals.size();
   state.lane_sigma.clear();
   state.lane_t0.clear();
@@ -191,19 +203,13 @@ void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
                                    std::vector<shadows::Interval>* const* intervals,
                                    TraceState& state, RaySample* out) const {
   const Medium& medium = m_scene.medium;
-  const Rgb sigma_t = medium.sigma_t();
   const PointLight& light = m_scene.lights[li];
   for (int i = 0; i < n; ++i) out[i].lit_intervals += static_cast<int>(intervals[i]->size());
   // The distinct σt of the lit channels, as in add_medium.
-  int group[3] = {-1, -1, -1};
-  double distinct[3];
-  int n_distinct = 0;
-  for (int c = 0; c < 3; ++c) {
-    if (!(medium.sigma_s[c] > 0 && light.intensity[c] > 0)) continue;
-    for (int k = 0; k < n_distinct && group[c] < 0; ++k)
-      if (distinct[k] == sigma_t[c]) group[c] = k;
-    if (group[c] < 0) distinct[group[c] = n_distinct++] = sigma_t[c];
-  }
+  const ChannelGroups groups(medium, light);
+  const int* group = groups.group;
+  const double* distinct = groups.distinct;
+  const int n_distinct = groups.count;
   if (n_distinct == 0) return;
   const al::CosinePolynomial& phase = medium.phase.pieces()[0].poly;
   const al::CosinePolynomial& distribution = light.distribution.pieces()[0].poly;
