@@ -138,15 +138,7 @@ Hit RayScene::intersect(const Ray& ray, double t_min, double t_max) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh{};
-  rh.ray.org_x = static_cast<float>(ray.origin.x);
-  rh.ray.org_y = static_cast<float>(ray.origin.y);
-  rh.ray.org_z = static_cast<float>(ray.origin.z);
-  rh.ray.dir_x = static_cast<float>(ray.dir.x);
-  rh.ray.dir_y = static_cast<float>(ray.dir.y);
-  rh.ray.dir_z = static_cast<float>(ray.dir.z);
-  rh.ray.tnear = static_cast<float>(t_min);
-  rh.ray.tfar = to_float_far(t_max);
-  rh.ray.mask = 0xffffffffu;
+  rh.ray = single_ray(ray, t_min, t_max);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(m_impl->scene, &context, &rh);
@@ -194,33 +186,17 @@ void RayScene::occluded_packet(Vec3 origin, const Vec3* dirs, const double* t_fa
 
 namespace {
 
-// The context of all_crossings: Embree's context first, so the filter can cast back.
+// The context of all_crossings and all_crossings_packet: Embree's context first, so the filter
+// can cast back; one output per ray, found by the ray's id (Embree may call the filter with the
+// packet's width or, after switching to single-ray traversal, N = 1; a single ray has id 0).
 struct CrossingContext {
   RTCIntersectContext base;
-  std::vector<RayScene::Crossing>* out;
+  std::vector<RayScene::Crossing>* const* outs;
 };
 
 // Records every candidate hit and rejects it, so that traversal goes on to the next one.
 void record_crossing(const RTCFilterFunctionNArguments* args) {
   auto* context = reinterpret_cast<CrossingContext*>(args->context);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] == 0) continue;
-    context->out->push_back({RTCHitN_geomID(args->hit, args->N, i),
-                             RTCHitN_primID(args->hit, args->N, i),
-                             RTCRayN_tfar(args->ray, args->N, i)});
-    args->valid[i] = 0;
-  }
-}
-
-// The context of all_crossings_packet: one output per ray, found by the ray's id (Embree may
-// call the filter with the packet's width or, after switching to single-ray traversal, N = 1).
-struct PacketCrossingContext {
-  RTCIntersectContext base;
-  std::vector<RayScene::Crossing>* const* outs;
-};
-
-void record_packet_crossing(const RTCFilterFunctionNArguments* args) {
-  auto* context = reinterpret_cast<PacketCrossingContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
     context->outs[RTCRayN_id(args->ray, args->N, i)]->push_back(
@@ -236,11 +212,12 @@ void RayScene::all_crossings(const Ray& ray, double t_min, double t_max,
                              std::vector<Crossing>& out) const {
   if (!m_impl->enumerable)
     throw std::logic_error("RayScene::all_crossings needs a scene built with enumerable = true");
+  std::vector<Crossing>* const outs[1] = {&out};
   CrossingContext context;
   rtcInitIntersectContext(&context.base);
   context.base.filter = record_crossing;
-  context.out = &out;
-  RTCRay r = single_ray(ray, t_min, t_max);
+  context.outs = outs;
+  RTCRay r = single_ray(ray, t_min, t_max);  // id 0
   rtcOccluded1(m_impl->scene, &context.base, &r);
 }
 
@@ -248,10 +225,10 @@ void RayScene::all_crossings_packet(const Ray* rays, const double* t_min, const 
                                     int n, std::vector<Crossing>* const* outs) const {
   if (!m_impl->enumerable)
     throw std::logic_error("RayScene::all_crossings_packet needs a scene built with enumerable = true");
-  PacketCrossingContext context;
+  CrossingContext context;
   rtcInitIntersectContext(&context.base);
   context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  context.base.filter = record_packet_crossing;
+  context.base.filter = record_crossing;
   context.outs = outs;
   RTCRay16 r;
   alignas(64) int valid[16];
@@ -291,12 +268,22 @@ void RayScene::intersect_packet(const Ray* rays, int n, Hit* hits) const {
   }
 }
 
-bool RayScene::segment_occluded(Vec3 light, Vec3 point) const {
+bool RayScene::shadow_ray(Vec3 light, Vec3 point, Vec3& dir, double& t_far) {
   const Vec3 q = point - light;
   const double d = airlight::length(q);
+  t_far = 0;
   if (!(d > 0)) return false;
-  const double t_far = d * (1 - 1e-4), t_near = light_clearance(light);
-  return t_far > t_near && occluded(Ray{light, (1.0 / d) * q}, t_near, t_far);
+  dir = (1.0 / d) * q;
+  t_far = d * (1 - 1e-4);
+  return true;
+}
+
+bool RayScene::segment_occluded(Vec3 light, Vec3 point) const {
+  Vec3 dir;
+  double t_far = 0;
+  if (!shadow_ray(light, point, dir, t_far)) return false;
+  const double t_near = light_clearance(light);
+  return t_far > t_near && occluded(Ray{light, dir}, t_near, t_far);
 }
 
 }  // namespace haze::shadows

@@ -98,10 +98,8 @@ class SampledShadows final : public ShadowMethod {
           continue;
         }
         // The same test as RayScene::segment_occluded.
-        const Vec3 q = ray.origin + t * ray.dir - light;
-        const double d = airlight::length(q);
-        dirs[j] = d > 0 ? (1.0 / d) * q : ray.dir;
-        t_far[j] = d > 0 ? d * (1 - 1e-4) : 0.0;
+        dirs[j] = ray.dir;
+        RayScene::shadow_ray(light, ray.origin + t * ray.dir, dirs[j], t_far[j]);
       }
       m_scene.occluded_packet(light, dirs, t_far, m, blocked);
       for (int j = 0; j < m; ++j) {

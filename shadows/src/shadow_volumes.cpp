@@ -159,21 +159,30 @@ void ShadowVolumes::lit_intervals(const Ray& ray, double t_max, std::vector<Inte
   if (!m_edges.empty()) {
     m_quads.all_crossings(ray, 0, t_max, scratch);
     near_count = scratch.size();
-    // The far shells only where the segment leaves the ball of m_inner_radius around the light.
-    const Vec3 w = m_light - ray.origin;
-    const double x_h = dot(w, ray.dir);
-    const double h2 = std::max(0.0, dot(w, w) - x_h * x_h);
-    const double r2 = m_inner_radius * m_inner_radius;
-    if (h2 >= r2) {
-      m_far_quads.all_crossings(ray, 0, t_max, scratch);
-    } else {
-      const double half = std::sqrt(r2 - h2);
-      const double enter = x_h - half, leave = x_h + half;
-      if (enter > 0) m_far_quads.all_crossings(ray, 0, std::min(enter, t_max), scratch);
-      if (leave < t_max) m_far_quads.all_crossings(ray, std::max(leave, 0.0), t_max, scratch);
-    }
+    double lo[2], hi[2];
+    far_ranges(ray, t_max, lo, hi);
+    for (int k = 0; k < 2; ++k)
+      if (hi[k] >= lo[k]) m_far_quads.all_crossings(ray, lo[k], hi[k], scratch);
   }
   classify(ray, t_max, scratch, near_count, out);
+}
+
+void ShadowVolumes::far_ranges(const Ray& ray, double t_max, double lo[2], double hi[2]) const {
+  lo[0] = lo[1] = 0;
+  hi[0] = t_max;
+  hi[1] = -1;
+  const Vec3 w = m_light - ray.origin;
+  const double x_h = dot(w, ray.dir);
+  const double h2 = std::max(0.0, dot(w, w) - x_h * x_h);
+  const double r2 = m_inner_radius * m_inner_radius;
+  if (h2 >= r2) return;  // the line misses the ball: all of [0, t_max]
+  const double half = std::sqrt(r2 - h2);
+  const double enter = x_h - half, leave = x_h + half;
+  hi[0] = enter > 0 ? std::min(enter, t_max) : -1.0;
+  if (leave < t_max) {
+    lo[1] = std::max(leave, 0.0);
+    hi[1] = t_max;
+  }
 }
 
 void ShadowVolumes::lit_intervals_packet(const Ray* rays, const double* t_max, int n,
@@ -194,28 +203,19 @@ void ShadowVolumes::lit_intervals_packet(const Ray* rays, const double* t_max, i
     any = any || t_hi[i] >= 0;
   }
   if (any) m_quads.all_crossings_packet(rays, t_lo, t_hi, n, lanes);
-  // The far shells only where a segment leaves the ball of m_inner_radius around the light:
-  // at most two ranges per ray, [0, enter] and [leave, t_max], one packet each.
+  // The far shells on each ray's (at most two) far ranges, one packet per range.
   bool any1 = false, any2 = false;
-  const double r2 = m_inner_radius * m_inner_radius;
   for (int i = 0; i < n; ++i) {
     near_count[i] = scratch[i].size();
     t_lo2[i] = 0;
     t_hi2[i] = -1;
     if (!(t_hi[i] >= 0)) continue;
-    const Vec3 w = m_light - rays[i].origin;
-    const double x_h = dot(w, rays[i].dir);
-    const double h2 = std::max(0.0, dot(w, w) - x_h * x_h);
-    if (h2 >= r2) continue;  // the whole of [0, t_max]: range 1 as it is
-    const double half = std::sqrt(r2 - h2);
-    const double enter = x_h - half, leave = x_h + half;
-    t_hi[i] = enter > 0 ? std::min(enter, t_max[i]) : -1.0;
-    if (leave < t_max[i]) {
-      t_lo2[i] = std::max(leave, 0.0);
-      t_hi2[i] = t_max[i];
-    }
-  }
-  for (int i = 0; i < n; ++i) {
+    double lo[2], hi[2];
+    far_ranges(rays[i], t_max[i], lo, hi);
+    t_lo[i] = lo[0];
+    t_hi[i] = hi[0];
+    t_lo2[i] = lo[1];
+    t_hi2[i] = hi[1];
     any1 = any1 || t_hi[i] >= t_lo[i];
     any2 = any2 || t_hi2[i] >= t_lo2[i];
   }

@@ -69,6 +69,10 @@ class RayScene {
   // 1e-4 of the segment's length is not tested, so a point on a surface does not shadow
   // itself, nor the first light_clearance(light). A point at the light is never blocked.
   bool segment_occluded(Vec3 light, Vec3 point) const;
+  // The shadow ray segment_occluded traces (before the light's clearance): dir from the light
+  // towards `point` and t_far 1e-4 of the distance short of it. False, with t_far = 0 (never
+  // blocked) and dir left as it is, for a point at the light.
+  static bool shadow_ray(Vec3 light, Vec3 point, Vec3& dir, double& t_far);
 
   // Up to packet_size shadow rays from one light traced as one Embree packet (rays from a
   // point light are coherent): blocked[i] = occluded(Ray{light, dirs[i]},

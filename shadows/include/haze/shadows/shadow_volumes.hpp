@@ -76,6 +76,9 @@ class ShadowVolumes {
   // The sorted boundaries 0 = b_0 < ... < b_m = t_max of a ray from its crossings.
   void boundaries(const Ray& ray, double t_max, const std::vector<RayScene::Crossing>& crossings,
                   std::size_t near_count, std::vector<double>& bounds) const;
+  // The parts of [0, t_max] (t_max > 0) farther from the light than m_inner_radius, the only
+  // ones that can cross the far shells: ranges [lo[k], hi[k]], k = 0, 1, empty where hi < lo.
+  void far_ranges(const Ray& ray, double t_max, double lo[2], double hi[2]) const;
   // The shadow ray that decides the piece [t0, t1]: direction from the light and length.
   void probe(const Ray& ray, double t0, double t1, Vec3& dir, double& t_far) const;
   struct Edge {
