@@ -353,16 +353,11 @@ struct GaussLegendre12 {
   GaussLegendre12() { gauss_legendre_rule(12, x, w); }
 };
 
+// In per-lane mode (BatchRay::lane_h set) `ray`'s lane_* arrays are those of this one vector
+// (ClosedFormBatch copies them into aligned buffers; γ k-major with stride Lanes(d)).
 struct Work {
   const BatchRay* ray;
   BatchScratch* scratch;
-  // Per-lane mode (BatchRay::lane_h set): this vector's geometry and γ (k-major, lanes wide).
-  const double* h = nullptr;
-  const double* x_h = nullptr;
-  const double* x_h_lo = nullptr;
-  const double* log_h = nullptr;
-  const double* gamma_re = nullptr;
-  const double* gamma_im = nullptr;
 };
 
 // One vector of lanes; out and scalar are arrays of Lanes(d) entries.
@@ -376,16 +371,18 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
   const V inf = hn::Set(d, std::numeric_limits<double>::infinity());
   const V sig = hn::Load(d, sig_p), t0 = hn::Load(d, t0_p), t1 = hn::Load(d, t1_p);
   // The ray's values, or each lane's own (per-lane mode).
-  const bool per_lane = w.h != nullptr;
-  const V h = per_lane ? hn::Load(d, w.h) : hn::Set(d, ray.h);
-  const V x_h = per_lane ? hn::Load(d, w.x_h) : hn::Set(d, ray.x_h);
-  const V x_h_lo = per_lane ? hn::Load(d, w.x_h_lo) : hn::Set(d, ray.x_h_lo);
-  const V log_h = per_lane ? hn::Load(d, w.log_h) : hn::Set(d, ray.log_h);
+  const bool per_lane = ray.lane_h != nullptr;
+  const V h = per_lane ? hn::Load(d, ray.lane_h) : hn::Set(d, ray.h);
+  const V x_h = per_lane ? hn::Load(d, ray.lane_x_h) : hn::Set(d, ray.x_h);
+  const V x_h_lo = per_lane ? hn::Load(d, ray.lane_x_h_lo) : hn::Set(d, ray.x_h_lo);
+  const V log_h = per_lane ? hn::Load(d, ray.lane_log_h) : hn::Set(d, ray.log_h);
   const auto gamma_re = [&](int k) {
-    return per_lane ? hn::Load(d, w.gamma_re + static_cast<std::size_t>(k) * lanes) : hn::Set(d, ray.gamma_re[k]);
+    return per_lane ? hn::Load(d, ray.lane_gamma_re + static_cast<std::size_t>(k) * lanes)
+                    : hn::Set(d, ray.gamma_re[k]);
   };
   const auto gamma_im = [&](int k) {
-    return per_lane ? hn::Load(d, w.gamma_im + static_cast<std::size_t>(k) * lanes) : hn::Set(d, ray.gamma_im[k]);
+    return per_lane ? hn::Load(d, ray.lane_gamma_im + static_cast<std::size_t>(k) * lanes)
+                    : hn::Set(d, ray.gamma_im[k]);
   };
   // segment_ends.
   const M valid = hn::Gt(t1, t0);
@@ -632,7 +629,8 @@ void ClosedFormBatch(const BatchRay& ray, const double* HWY_RESTRICT sigma_t, co
                      unsigned char* HWY_RESTRICT scalar, BatchScratch& scratch) {
   const D d;
   const std::size_t lanes = hn::Lanes(d);
-  Work w{&ray, &scratch};
+  BatchRay chunk = ray;  // per-lane mode: lane_* point at this vector's aligned copies
+  const Work w{&chunk, &scratch};
   HWY_ALIGN double bs[kMaxLanes], b0[kMaxLanes], b1[kMaxLanes], bo[kMaxLanes];
   HWY_ALIGN double bh[kMaxLanes], bxh[kMaxLanes], bxl[kMaxLanes], blh[kMaxLanes];
   unsigned char bf[kMaxLanes];
@@ -647,14 +645,14 @@ void ClosedFormBatch(const BatchRay& ray, const double* HWY_RESTRICT sigma_t, co
     while (reinterpret_cast<std::uintptr_t>(base) % (lanes * sizeof(double)) != 0 &&
            base < scratch.gamma.data() + 8)
       ++base;
-    w.h = bh;
-    w.x_h = bxh;
-    w.x_h_lo = bxl;
-    w.log_h = blh;
     gre = base;
     gim = base + terms * lanes;
-    w.gamma_re = gre;
-    w.gamma_im = gim;
+    chunk.lane_h = bh;
+    chunk.lane_x_h = bxh;
+    chunk.lane_x_h_lo = bxl;
+    chunk.lane_log_h = blh;
+    chunk.lane_gamma_re = gre;
+    chunk.lane_gamma_im = gim;
   }
   for (std::size_t i = 0; i < count; i += lanes) {
     // Each vector through aligned buffers; a short last vector repeats its last lane.

@@ -245,6 +245,7 @@ namespace haze::airlight {
 
 void ClosedFormRayBatch::clear() {
   m_rays.clear();
+  m_ray_log_h.clear();
   m_ray_gamma.clear();
   m_ray_of.clear();
   m_sigma.clear();
@@ -260,9 +261,11 @@ int ClosedFormRayBatch::add_ray(const RayLightGeometry& geometry, const CosinePo
   m_method.prepare(geometry, phase, distribution);
   m_prepared = static_cast<int>(m_rays.size());
   m_rays.push_back(geometry);
-  m_order = m_method.total_order();
-  for (const auto& g : m_method.gamma()) m_ray_gamma.push_back(g.real());
-  for (const auto& g : m_method.gamma()) m_ray_gamma.push_back(g.imag());
+  const BatchRay& b = m_method.batch_ray();
+  m_order = b.order;
+  m_ray_log_h.push_back(b.log_h);
+  m_ray_gamma.insert(m_ray_gamma.end(), b.gamma_re, b.gamma_re + b.order + 1);
+  m_ray_gamma.insert(m_ray_gamma.end(), b.gamma_im, b.gamma_im + b.order + 1);
   return m_prepared;
 }
 
@@ -289,7 +292,7 @@ std::span<const double> ClosedFormRayBatch::evaluate() {
     m_h[i] = g.h;
     m_x_h[i] = g.x_h;
     m_x_h_lo[i] = g.x_h_lo;
-    m_log_h[i] = std::log(g.h);  // as prepare() computes it for BatchRay::log_h
+    m_log_h[i] = m_ray_log_h[m_ray_of[i]];
     const double* gamma = &m_ray_gamma[2 * terms * m_ray_of[i]];
     for (std::size_t k = 0; k < terms; ++k) {
       m_gamma_re[k * count + i] = gamma[k];

@@ -41,6 +41,8 @@ class ClosedFormMethod final : public SegmentMethod {
   int total_order() const { return static_cast<int>(m_gamma.size()) - 1; }
   // Trigonometric coefficients γ_0..γ_N of Φ(-sin θ)·D(d_el sin θ + d_c cos θ).
   const std::vector<std::complex<double>>& gamma() const { return m_gamma; }
+  // The per-(ray, light) data the batched kernels read (batch.hpp), from the last prepare().
+  const BatchRay& batch_ray() const { return m_batch_ray; }
   // Route taken by the last evaluate() (for studies and tests).
   MomentRoute last_route() const { return m_last_route; }
 
@@ -89,6 +91,7 @@ class ClosedFormRayBatch {
   int m_order = 0;
   int m_prepared = -1;  // the ray m_method was last prepared for
   std::vector<RayLightGeometry> m_rays;
+  std::vector<double> m_ray_log_h;  // per ray: BatchRay::log_h
   std::vector<double> m_ray_gamma;  // per ray: Re γ_0..γ_N, then Im γ_0..γ_N
   std::vector<int> m_ray_of;
   std::vector<double> m_sigma, m_t0, m_t1, m_h, m_x_h, m_x_h_lo, m_log_h, m_gamma_re, m_gamma_im,
