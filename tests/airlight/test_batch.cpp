@@ -108,6 +108,13 @@ struct Row {
 
 al::Vec3 vec(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
 
+// A direction uniform on the sphere (two uniforms from rng, in this order).
+al::Vec3 random_unit(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> uni(0, 1);
+  const double z = 2 * uni(rng) - 1, p = 2 * M_PI * uni(rng), r = std::sqrt(1 - z * z);
+  return al::Vec3{r * std::cos(p), r * std::sin(p), z};
+}
+
 al::CosinePolynomial polynomial(const json& j, bool is_phase) {
   if (j.is_string()) {
     const auto s = j.get<std::string>();
@@ -265,10 +272,7 @@ TEST(Batch, EveryCompiledTarget) {
 TEST(Batch, RandomRaysOrdersAndBatchSizes) {
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> uni(0, 1);
-  auto unit = [&] {
-    const double z = 2 * uni(rng) - 1, p = 2 * M_PI * uni(rng), r = std::sqrt(1 - z * z);
-    return al::Vec3{r * std::cos(p), r * std::sin(p), z};
-  };
+  auto unit = [&] { return random_unit(rng); };
   al::ClosedFormMethod method;
   Comparison c;
   const int orders[] = {0, 1, 2, 4, 10, 12, 24, 64};
@@ -385,10 +389,7 @@ TEST(Batch, ExtremeInputsStayFinite) {
 TEST(Batch, LanesOfManyRaysMatchEachRaysOwnBatch) {
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<double> uni(0, 1);
-  auto unit = [&] {
-    const double z = 2 * uni(rng) - 1, p = 2 * M_PI * uni(rng), r = std::sqrt(1 - z * z);
-    return al::Vec3{r * std::cos(p), r * std::sin(p), z};
-  };
+  auto unit = [&] { return random_unit(rng); };
   al::ClosedFormMethod own;
   al::ClosedFormRayBatch batch;
   std::size_t lanes = 0, exact = 0;
