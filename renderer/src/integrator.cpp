@@ -66,6 +66,17 @@ struct ChannelGroups {
       if (group[c] < 0) distinct[group[c] = count++] = sigma_t[c];
     }
   }
+  // Adds σs·I·Σ A to `medium` from the lanes of one ray laid out as (distinct σt) × (its n_iv
+  // intervals): a[k·n_iv + j].
+  void accumulate(const double* a, std::size_t n_iv, const Medium& m, const PointLight& light,
+                  Rgb& medium) const {
+    for (int c = 0; c < 3; ++c) {
+      if (group[c] < 0) continue;
+      double sum = 0;
+      for (std::size_t j = 0; j < n_iv; ++j) sum += a[group[c] * n_iv + j];
+      medium[c] += m.sigma_s[c] * light.intensity[c] * sum;
+    }
+  }
 };
 
 }  // namespace
@@ -119,7 +130,7 @@ TraceState Integrator::make_state() const {
   return s;
 }
 
-Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit, const bool* blocked) const {
+Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit, const char* blocked) const {
   const Rgb sigma_t = m_scene.medium.sigma_t();
   Rgb out{0, 0, 0};
   if (!hit.hit()) {
@@ -166,37 +177,26 @@ void Integrator::add_medium(const Ray& ray, std::size_t li,
   if (intervals.empty()) return;
   const Medium& medium = m_scene.medium;
   const PointLight& light = m_scene.lights[li];
-  bool any = false;
-  for (int c = 0; c < 3; ++c) any = any || (medium.sigma_s[c] > 0 && light.intensity[c] > 0);
-  if (!any) return;
+  const ChannelGroups groups(medium, light);
+  if (groups.count == 0) return;
   // One prepare per (ray, light), shared by intervals and channels.
   const al::RayLightGeometry g =
       al::ray_light_geometry(ray.origin, ray.dir, light.position, light.axis);
   state.method->prepare(g, medium.phase, light.distribution);
   // One batch for every (distinct σt of a lit channel, lit interval) pair: SIMD lanes of
   // the closed form (batch.hpp), equal to per-interval evaluate() up to rounding.
-  const ChannelGroups groups(medium, light);
-  const int* group = groups.group;
-  const double* distinct = groups.distinct;
-  const int n_distinct = groups.count;
-  const std::size_t n_iv = intervals.size();
   state.lane_sigma.clear();
   state.lane_t0.clear();
   state.lane_t1.clear();
-  for (int k = 0; k < n_distinct; ++k)
+  for (int k = 0; k < groups.count; ++k)
     for (const auto& iv : intervals) {
-      state.lane_sigma.push_back(distinct[k]);
+      state.lane_sigma.push_back(groups.distinct[k]);
       state.lane_t0.push_back(iv.t0);
       state.lane_t1.push_back(iv.t1);
     }
   state.lane_out.resize(state.lane_sigma.size());
   state.method->evaluate_batch(state.lane_sigma, state.lane_t0, state.lane_t1, state.lane_out);
-  for (int c = 0; c < 3; ++c) {
-    if (group[c] < 0) continue;
-    double a = 0;
-    for (std::size_t i = 0; i < n_iv; ++i) a += state.lane_out[group[c] * n_iv + i];
-    s.medium[c] += medium.sigma_s[c] * light.intensity[c] * a;
-  }
+  groups.accumulate(state.lane_out.data(), intervals.size(), medium, light, s.medium);
 }
 
 void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
@@ -207,10 +207,7 @@ void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
   for (int i = 0; i < n; ++i) out[i].lit_intervals += static_cast<int>(intervals[i]->size());
   // The distinct σt of the lit channels, as in add_medium.
   const ChannelGroups groups(medium, light);
-  const int* group = groups.group;
-  const double* distinct = groups.distinct;
-  const int n_distinct = groups.count;
-  if (n_distinct == 0) return;
+  if (groups.count == 0) return;
   const al::CosinePolynomial& phase = medium.phase.pieces()[0].poly;
   const al::CosinePolynomial& distribution = light.distribution.pieces()[0].poly;
   al::ClosedFormRayBatch& batch = state.ray_batch;
@@ -223,21 +220,14 @@ void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
     const int r = batch.add_ray(
         al::ray_light_geometry(rays[i].origin, rays[i].dir, light.position, light.axis), phase,
         distribution);
-    for (int k = 0; k < n_distinct; ++k)
-      for (const auto& v : iv) batch.add_lane(r, distinct[k], v.t0, v.t1);
+    for (int k = 0; k < groups.count; ++k)
+      for (const auto& v : iv) batch.add_lane(r, groups.distinct[k], v.t0, v.t1);
   }
   const std::span<const double> a_out = batch.evaluate();
-  for (int i = 0; i < n; ++i) {
-    const std::size_t n_iv = intervals[i]->size();
-    if (n_iv == 0) continue;
-    const std::size_t start = state.ray_lane_start[i];
-    for (int c = 0; c < 3; ++c) {
-      if (group[c] < 0) continue;
-      double a = 0;
-      for (std::size_t j = 0; j < n_iv; ++j) a += a_out[start + group[c] * n_iv + j];
-      out[i].medium[c] += medium.sigma_s[c] * light.intensity[c] * a;
-    }
-  }
+  for (int i = 0; i < n; ++i)
+    if (!intervals[i]->empty())
+      groups.accumulate(a_out.data() + state.ray_lane_start[i], intervals[i]->size(), medium, light,
+                        out[i].medium);
 }
 
 RaySample Integrator::trace(const Ray& ray, TraceState& state) const {
@@ -272,9 +262,9 @@ void Integrator::trace_packet(const Ray* rays, int n, TraceState& state, RaySamp
   state.packet_boundaries.resize(P * lights);
   std::vector<shadows::Interval>* outs[P];
   for (int i = 0; i < n; ++i) outs[i] = &state.packet_intervals[i];
-  // Per ray and light: blocked surface shadow ray (surface_term's test, traced as a packet).
-  bool blocked[P][8];
-  const bool packet_surface = lights <= 8;
+  // Per ray i and light l: the surface point's shadow ray is blocked (surface_term's test,
+  // traced as a packet), at [i · lights + l].
+  state.packet_blocked.resize(P * lights);
   for (std::size_t li = 0; li < lights; ++li) {
     const PointLight& light = m_scene.lights[li];
     m_shadows->lit_intervals_packet(rays, t_s, n, light.position, outs);
@@ -286,26 +276,22 @@ void Integrator::trace_packet(const Ray* rays, int n, TraceState& state, RaySamp
       add_medium_packet(rays, n, li, outs, state, out);
     else
       for (int i = 0; i < n; ++i) add_medium(rays[i], li, *outs[i], state, out[i]);
-    if (!packet_surface) continue;
     // The surface points' shadow rays towards this light (RayScene::segment_occluded's test).
     Vec3 dirs[P];
     double t_far[P];
     bool hit_blocked[P];
     for (int i = 0; i < n; ++i) {
       dirs[i] = rays[i].dir;
-      t_far[i] = 0;  // never blocked: no surface, or the point at the light
-      if (!hits[i].hit()) continue;
-      const Vec3 q = rays[i].origin + hits[i].t * rays[i].dir - light.position;
-      const double d = al::length(q);
-      if (!(d > 0)) continue;
-      dirs[i] = (1.0 / d) * q;
-      t_far[i] = d * (1 - 1e-4);
+      t_far[i] = 0;  // never blocked: no surface
+      if (hits[i].hit())
+        shadows::RayScene::shadow_ray(light.position, rays[i].origin + hits[i].t * rays[i].dir,
+                                      dirs[i], t_far[i]);
     }
     m_rays.occluded_packet(light.position, dirs, t_far, n, hit_blocked);
-    for (int i = 0; i < n; ++i) blocked[i][li] = hit_blocked[i];
+    for (int i = 0; i < n; ++i) state.packet_blocked[i * lights + li] = hit_blocked[i];
   }
   for (int i = 0; i < n; ++i)
-    out[i].surface = surface_term(rays[i], hits[i], packet_surface ? blocked[i] : nullptr);
+    out[i].surface = surface_term(rays[i], hits[i], state.packet_blocked.data() + i * lights);
 }
 
 RaySample Integrator::trace_mc(const Ray& ray, std::mt19937_64& rng) const {
@@ -413,6 +399,50 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
   int done = static_cast<int>(std::count(f.tile_done.begin(), f.tile_done.end(), 1));
 
   tbb::enumerable_thread_specific<TraceState> states([&] { return integrator.make_state(); });
+  // The sums over a pixel's camera rays, and the pixel written from them.
+  struct PixelSum {
+    Rgb sum{}, sum2{}, med{}, surf{};
+    double z_sum = 0, lit = 0;
+    int z_hits = 0;
+    void add(const RaySample& s) {
+      const Rgb l = s.radiance();
+      for (int c = 0; c < 3; ++c) {
+        sum[c] += l[c];
+        sum2[c] += l[c] * l[c];
+        med[c] += s.medium[c];
+        surf[c] += s.surface[c];
+      }
+      if (!std::isinf(s.z)) z_sum += s.z, ++z_hits;
+      lit += s.lit_intervals;
+    }
+  };
+  // light_sums: the pixel's 2 · lights sums of lit fraction and boundary count.
+  const auto write_pixel = [&](int px, int py, const PixelSum& a, const double* light_sums) {
+    float* out = &f.pixels[(static_cast<std::size_t>(py - w.y0) * w.width() + (px - w.x0)) * nc];
+    for (int c = 0; c < 3; ++c) {
+      out[c] = to_pixel(a.sum[c] / spp);
+      out[3 + c] = to_pixel(a.med[c] / spp);
+      out[6 + c] = to_pixel(a.surf[c] / spp);
+    }
+    out[9] = a.z_hits ? static_cast<float>(a.z_sum / a.z_hits) : std::numeric_limits<float>::infinity();
+    out[10] = static_cast<float>(a.lit / spp);
+    for (std::size_t i = 0; i < 2 * lights; ++i)
+      out[light_channels + i] = static_cast<float>(light_sums[i] / spp);
+    if (mc) {
+      for (int c = 0; c < 3; ++c) {
+        const double mean = a.sum[c] / spp;
+        const double var = spp > 1 ? std::max(0.0, (a.sum2[c] - spp * mean * mean) / (spp - 1)) : 0.0;
+        out[11 + c] = to_pixel(std::sqrt(var / spp));
+      }
+    }
+  };
+  const auto finish_tile = [&](int tile_index) {
+    f.tile_done[tile_index] = 1;
+    if (options.progress) {
+      std::lock_guard lock(progress_mutex);
+      options.progress(++done, tiles);
+    }
+  };
   // The analytic methods trace 4×4 pixel blocks (one sub-pixel sample of each) as Embree
   // packets. The blocks are aligned to the full frame, not to the window or the tile, and a
   // block always holds all of its pixels inside the frame (those outside the tile are traced
@@ -425,11 +455,6 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
     const int tx = tile_index % tiles_x, ty = tile_index / tiles_x;
     const int x_lo = w.x0 + tx * tile, x_hi = std::min(w.x1, x_lo + tile);
     const int y_lo = w.y0 + ty * tile, y_hi = std::min(w.y1, y_lo + tile);
-    struct Acc {
-      Rgb sum{}, med{}, surf{};
-      double z_sum = 0, lit = 0;
-      int z_hits = 0;
-    };
     std::vector<double>& light_sums = state.pixel_sums;  // [pixel of the block][2 · lights]
     for (int by = y_lo / block * block; by < y_hi; by += block) {
       if (cancelled()) return;  // the tile stays unfinished
@@ -443,7 +468,7 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
               py_of[n] = by + j;
               ++n;
             }
-        Acc acc[block * block];
+        PixelSum acc[block * block];
         light_sums.assign(static_cast<std::size_t>(n) * 2 * lights, 0.0);
         shadows::Ray rays[block * block];
         RaySample samples[block * block];
@@ -453,49 +478,24 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
             rays[r] = integrator.camera_ray(px_of[r] + (ix + 0.5) / gx, py_of[r] + (iy + 0.5) / gy);
           integrator.trace_packet(rays, n, state, samples);
           for (int r = 0; r < n; ++r) {
-            const RaySample& s = samples[r];
-            const Rgb l = s.radiance();
-            for (int c = 0; c < 3; ++c) {
-              acc[r].sum[c] += l[c];
-              acc[r].med[c] += s.medium[c];
-              acc[r].surf[c] += s.surface[c];
-            }
-            if (!std::isinf(s.z)) acc[r].z_sum += s.z, ++acc[r].z_hits;
-            acc[r].lit += s.lit_intervals;
+            acc[r].add(samples[r]);
             for (std::size_t i = 0; i < lights; ++i) {
               light_sums[(r * lights + i) * 2] += state.packet_lit_fraction[r * lights + i];
               light_sums[(r * lights + i) * 2 + 1] += state.packet_boundaries[r * lights + i];
             }
           }
         }
-        for (int r = 0; r < n; ++r) {
-          const int px = px_of[r], py = py_of[r];
-          if (px < x_lo || px >= x_hi || py < y_lo || py >= y_hi) continue;
-          float* out = &f.pixels[(static_cast<std::size_t>(py - w.y0) * w.width() + (px - w.x0)) * nc];
-          for (int c = 0; c < 3; ++c) {
-            out[c] = to_pixel(acc[r].sum[c] / spp);
-            out[3 + c] = to_pixel(acc[r].med[c] / spp);
-            out[6 + c] = to_pixel(acc[r].surf[c] / spp);
-          }
-          out[9] = acc[r].z_hits ? static_cast<float>(acc[r].z_sum / acc[r].z_hits)
-                                 : std::numeric_limits<float>::infinity();
-          out[10] = static_cast<float>(acc[r].lit / spp);
-          for (std::size_t i = 0; i < 2 * lights; ++i)
-            out[light_channels + i] = static_cast<float>(light_sums[r * 2 * lights + i] / spp);
-        }
+        for (int r = 0; r < n; ++r)
+          if (px_of[r] >= x_lo && px_of[r] < x_hi && py_of[r] >= y_lo && py_of[r] < y_hi)
+            write_pixel(px_of[r], py_of[r], acc[r], light_sums.data() + r * 2 * lights);
       }
     }
-    f.tile_done[tile_index] = 1;
-    if (options.progress) {
-      std::lock_guard lock(progress_mutex);
-      options.progress(++done, tiles);
-    }
+    finish_tile(tile_index);
   };
+  // Monte Carlo: pixel by pixel, each with its own generator.
   const auto render_tile = [&](int tile_index) {
     if (f.tile_done[tile_index]) return;
     if (!mc) return render_tile_packets(tile_index);
-    TraceState& state = states.local();
-    std::vector<double>& light_sums = state.pixel_sums;
     const int tx = tile_index % tiles_x, ty = tile_index / tiles_x;
     for (int py = w.y0 + ty * tile; py < std::min(w.y1, w.y0 + (ty + 1) * tile); ++py) {
       if (cancelled()) return;  // the tile stays unfinished
@@ -503,53 +503,16 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
         // Per-pixel generator: depends only on the seed and the full-frame coordinates.
         std::mt19937_64 rng(splitmix64(options.seed ^ splitmix64((static_cast<std::uint64_t>(py) << 32) |
                                                                  static_cast<std::uint32_t>(px))));
-        Rgb sum{}, sum2{}, med{}, surf{};
-        double z_sum = 0, lit = 0;
-        int z_hits = 0;
-        light_sums.assign(2 * lights, 0.0);
+        PixelSum acc;
         for (int k = 0; k < spp; ++k) {
           const int ix = k % gx, iy = k / gx;
-          const double jx = mc ? uniform(rng) : 0.5, jy = mc ? uniform(rng) : 0.5;
-          const Ray ray = integrator.camera_ray(px + (ix + jx) / gx, py + (iy + jy) / gy);
-          const RaySample s = mc ? integrator.trace_mc(ray, rng) : integrator.trace(ray, state);
-          const Rgb l = s.radiance();
-          for (int c = 0; c < 3; ++c) {
-            sum[c] += l[c];
-            sum2[c] += l[c] * l[c];
-            med[c] += s.medium[c];
-            surf[c] += s.surface[c];
-          }
-          if (!std::isinf(s.z)) z_sum += s.z, ++z_hits;
-          lit += s.lit_intervals;
-          for (std::size_t i = 0; i < lights; ++i) {
-            light_sums[2 * i] += state.lit_fraction[i];
-            light_sums[2 * i + 1] += state.shadow_boundaries[i];
-          }
+          const double jx = uniform(rng), jy = uniform(rng);
+          acc.add(integrator.trace_mc(integrator.camera_ray(px + (ix + jx) / gx, py + (iy + jy) / gy), rng));
         }
-        float* out = &f.pixels[(static_cast<std::size_t>(py - w.y0) * w.width() + (px - w.x0)) * nc];
-        for (int c = 0; c < 3; ++c) {
-          out[c] = to_pixel(sum[c] / spp);
-          out[3 + c] = to_pixel(med[c] / spp);
-          out[6 + c] = to_pixel(surf[c] / spp);
-        }
-        out[9] = z_hits ? static_cast<float>(z_sum / z_hits) : std::numeric_limits<float>::infinity();
-        out[10] = static_cast<float>(lit / spp);
-        for (std::size_t i = 0; i < 2 * lights; ++i)
-          out[light_channels + i] = static_cast<float>(light_sums[i] / spp);
-        if (mc) {
-          for (int c = 0; c < 3; ++c) {
-            const double mean = sum[c] / spp;
-            const double var = spp > 1 ? std::max(0.0, (sum2[c] - spp * mean * mean) / (spp - 1)) : 0.0;
-            out[11 + c] = to_pixel(std::sqrt(var / spp));
-          }
-        }
+        write_pixel(px, py, acc, nullptr);  // no per-light channels for mc
       }
     }
-    f.tile_done[tile_index] = 1;
-    if (options.progress) {
-      std::lock_guard lock(progress_mutex);
-      options.progress(++done, tiles);
-    }
+    finish_tile(tile_index);
   };
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {

@@ -96,7 +96,7 @@ struct TraceState {
   // shadow boundaries inside (0, t_s).
   std::vector<double> lit_fraction;
   std::vector<int> shadow_boundaries;
-  std::vector<double> pixel_sums;  // render()'s per-pixel accumulator of the two above
+  std::vector<double> pixel_sums;  // render()'s per-block sums of packet_lit_fraction / packet_boundaries
   // Lanes of the batched segment evaluation: (σt, t0, t1) in, A out.
   std::vector<double> lane_sigma, lane_t0, lane_t1, lane_out;
   // trace_packet(): the intervals of each ray of the packet, and per ray i and light l the
@@ -104,6 +104,7 @@ struct TraceState {
   std::array<std::vector<shadows::Interval>, shadows::RayScene::packet_size> packet_intervals;
   std::vector<double> packet_lit_fraction;
   std::vector<int> packet_boundaries;
+  std::vector<char> packet_blocked;  // surface shadow rays, [i · lights + l]
   // trace_packet() with the closed form and plain polynomials: the lanes of all the packet's
   // rays for one light in one SIMD batch.
   airlight::ClosedFormRayBatch ray_batch;
@@ -148,10 +149,10 @@ class Integrator {
   Integrator(const Scene& scene, const std::vector<shadows::TriangleMesh>& meshes,
              std::function<std::unique_ptr<airlight::SegmentMethod>()> method_factory,
              const std::string& shadows);
-  // blocked[l]: whether light l's shadow ray from the surface point is blocked, or nullptr to
-  // trace those rays here.
+  // blocked[l] != 0: light l's shadow ray from the surface point is blocked; nullptr to trace
+  // those rays here.
   Rgb surface_term(const shadows::Ray& ray, const shadows::Hit& hit,
-                   const bool* blocked = nullptr) const;
+                   const char* blocked = nullptr) const;
   // The lit fraction and the boundary count of [0, t_s] for the intervals of one light.
   static void shadow_stats(const shadows::Ray& ray, Vec3 light, double t_s,
                            const std::vector<shadows::Interval>& intervals, double& fraction,
