@@ -19,16 +19,20 @@
 //              the short-interval Gauss-Legendre rule, the forward recurrence or Olver's
 //              boundary-value solve, each run over the vector with per-lane masks: Olver's
 //              elimination goes on until the last lane has reached its own stopping index K,
-//              each lane's boundary value is taken at its own K, and the back substitution
-//              starts each lane there. The sum Σ γ_k M_k is accumulated in the scalar order.
+//              and the adjoint's back substitution and blocked sums start each lane there.
+//              The sums Σ γ_k M_k are accumulated in the scalar order.
 //  elementary  exp, log and atan from hwy/contrib/math (≤ 1-4 ulp), sin/cos in the series
 //              region from it too and, on the short interval (δ/2 ≤ 0.1), from Taylor
 //              polynomials; atan2 for the first quadrant as atan of the smaller over the larger.
-// Differences from the scalar path are rounding only: Highway's elementary functions instead
-// of libm's, sqrt(1 + u²) instead of hypot, 1/k multiplied instead of divided in the series,
-// 1/w as conj(w)/|w|² in the fraction. Complex products and the recurrences use no fused
-// multiply-adds, as the scalar build. Batches of ≤ 4 lanes run on the AVX2 kernels when the CPU
-// has them (closed_form_batch).
+//              The Taylor region's term count is each lane's own (as the scalar's).
+// No differences from the scalar path: it uses these elementary functions (one lane of the
+// same Highway routines, expint_detail.hpp), writes complex products, |w|² and 1/w out as
+// here, takes sqrt(u² + 1) where this takes it, and on Olver's route runs the same adjoint
+// (y during the elimination, z back from K, the blocked sums of moments.cpp block_sums). The
+// library is compiled with -ffp-contract=off, so the only fused multiply-adds are the explicit
+// ones (inside Highway's functions and the block Horner), the same in both paths. The two
+// give the same bits on every lane (tests/airlight/test_batch.cpp). Batches of ≤ 4 lanes run
+// on the AVX2 kernels when the CPU has them (closed_form_batch).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "batch.cpp"
 #include <hwy/foreach_target.h>  // must come before highway.h
@@ -67,6 +71,10 @@ constexpr double kTinyZ = 1e-100, kHugeZ = 1e100;
 struct C {
   V re, im;
 };
+
+// a·b + c rounded twice, as the scalar path's detail::mul_add_rounded (the library is
+// compiled with -ffp-contract=off, so neither side is fused behind our back).
+HWY_INLINE V MulAddRounded(V a, V b, V c) { return hn::Add(hn::Mul(a, b), c); }
 
 HWY_INLINE C CAdd(C a, C b) { return {hn::Add(a.re, b.re), hn::Add(a.im, b.im)}; }
 HWY_INLINE C CSub(C a, C b) { return {hn::Sub(a.re, b.re), hn::Sub(a.im, b.im)}; }
@@ -160,7 +168,9 @@ HWY_INLINE void E1Taylor(D d, const C* zin, const M* m, C* out) {
   const int half = (detail::e1_taylor_ny - 1) / 2;
   const double* nodes = reinterpret_cast<const double*>(detail::e1_taylor_node_values());
   C a[P], delta[P], w[P], pw[P], dn[P], sum[P];
-  V rho2 = hn::Zero(d);
+  V lane_terms[P];
+  int terms = 0;
+  HWY_ALIGN double rho_lanes[kMaxLanes];
   for (int p = 0; p < P; ++p) {
     const C z = CSelect(m[p], zin[p], CSet(d, 1.5, 0));
     const V fi = hn::Min(hn::Max(hn::Round(hn::Mul(z.re, hn::Set(d, 1 / step))), hn::Zero(d)),
@@ -177,24 +187,25 @@ HWY_INLINE void E1Taylor(D d, const C* zin, const M* m, C* out) {
     pw[p] = CSet(d, 1, 0);
     dn[p] = CSet(d, 1, 0);
     sum[p] = a[p];
-    // The terms fall like ρ^n, ρ = |z - z0|/|z0| (the singularity of S_1 is at 0).
-    rho2 = hn::Max(rho2, hn::IfThenElseZero(m[p], hn::Mul(CNorm(delta[p]), CNorm(inv))));
+    // Each lane's own term count (detail::e1_taylor_term_count, as the scalar path): the
+    // loop runs to the largest and a lane stops adding at its own.
+    const V rho = hn::Sqrt(hn::Mul(CNorm(delta[p]), CNorm(inv)));
+    const V m_count = hn::Ceil(hn::Div(hn::Set(d, std::log(1e-17)), hn::Log(d, hn::Max(rho, hn::Set(d, 1e-300)))));
+    lane_terms[p] = hn::IfThenElse(hn::Lt(rho, hn::Set(d, 0.2)),
+                                   hn::Min(hn::Add(m_count, hn::Set(d, 1.0)), hn::Set(d, detail::e1_taylor_terms)),
+                                   hn::Set(d, detail::e1_taylor_terms));
+    lane_terms[p] = hn::IfThenElse(m[p], lane_terms[p], hn::Set(d, 1.0));
+    hn::Store(lane_terms[p], d, rho_lanes);
+    for (std::size_t i = 0; i < hn::Lanes(d); ++i) terms = std::max(terms, static_cast<int>(rho_lanes[i]));
   }
-  // 25 terms for the worst node (ρ ≤ 0.22); fewer where every lane has ρ^n below 1e-17
-  // at the last term dropped (at |z0| ≥ 2, ρ ≤ 0.09: 17 terms).
-  HWY_ALIGN double rho_lanes[kMaxLanes];
-  hn::Store(hn::Sqrt(rho2), d, rho_lanes);
-  double rho = 0;
-  for (std::size_t i = 0; i < hn::Lanes(d); ++i) rho = std::max(rho, rho_lanes[i]);
-  int terms = detail::e1_taylor_terms;
-  if (rho < 0.2) terms = std::min(terms, 1 + static_cast<int>(std::ceil(std::log(1e-17) / std::log(rho))));
   for (int n = 1; n <= terms; ++n) {
     const V inv_n = hn::Set(d, 1.0 / n);
+    const V vn = hn::Set(d, n);
     for (int p = 0; p < P; ++p) {
       pw[p] = CMul(pw[p], w[p]);
       a[p] = CScale(CAdd(a[p], pw[p]), inv_n);
       dn[p] = CMul(dn[p], delta[p]);
-      sum[p] = CAdd(sum[p], CMul(a[p], dn[p]));
+      sum[p] = CSelect(hn::Le(vn, lane_terms[p]), CAdd(sum[p], CMul(a[p], dn[p])), sum[p]);
     }
   }
   for (int p = 0; p < P; ++p) out[p] = sum[p];
@@ -229,7 +240,7 @@ HWY_INLINE void E1Fraction(D d, const C* zin, const M* m, C* out) {
       t[p] = CSelect(hn::Le(vi, lane_terms[p]), next, t[p]);
     }
   }
-  for (int p = 0; p < P; ++p) out[p] = CRecip(d, t[p]);
+  for (int p = 0; p < P; ++p) out[p] = CRecipSmith(d, t[p]);
 }
 
 // S_1(z[p]) on the lanes of active[p] (|z| ∈ [1e-100, 1e100], Re z ≥ 0); 0 elsewhere. Each
@@ -304,7 +315,7 @@ HWY_INLINE void VOfU(D d, V u, V& v, V& s) {
   const V one = hn::Set(d, 1.0);
   const V au = hn::Abs(u);
   // hypot(1, u) = |u| to rounding once |u| > 1e8.
-  s = hn::IfThenElse(hn::Gt(au, hn::Set(d, 1e8)), au, hn::Sqrt(hn::MulAdd(u, u, one)));
+  s = hn::IfThenElse(hn::Gt(au, hn::Set(d, 1e8)), au, hn::Sqrt(hn::Add(hn::Mul(u, u), one)));
   v = hn::IfThenElse(hn::Ge(u, hn::Zero(d)), hn::Add(u, s), hn::Div(one, hn::Sub(s, u)));
 }
 
@@ -397,17 +408,17 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
   const V ssum = hn::Add(sa, sb);
   V dv = hn::Mul(du, hn::Add(hn::Div(va, ssum), hn::Div(vb, ssum)));
   const V dtheta = hn::Mul(two, Atan2FirstQuadrant(d, hn::IfThenElse(t1_inf, one, dv),
-                                                   hn::IfThenElse(t1_inf, va, hn::MulAdd(va, vb, one))));
+                                                   hn::IfThenElse(t1_inf, va, hn::Add(one, hn::Mul(va, vb)))));
   vb = hn::IfThenElse(t1_inf, inf, vb);
   dv = hn::IfThenElse(t1_inf, inf, dv);
 
   // Routes, in trig_moments' order: empty, σt = 0, short interval, then forward or Olver.
   const M live = hn::And(valid, hn::Gt(dv, zero));
   const M finite_dv = hn::Not(t1_inf);
-  const V beta = hn::Mul(hn::Set(d, 0.5), hn::MulAdd(hn::Set(d, static_cast<double>(n)), dtheta, hn::Mul(H, dv)));
+  const V beta = hn::Mul(hn::Set(d, 0.5), hn::Add(hn::Mul(hn::Set(d, static_cast<double>(n)), dtheta), hn::Mul(H, dv)));
   const M short_interval =
       hn::And(finite_dv, hn::And(hn::Le(beta, two),
-                                 hn::Le(dv, hn::Mul(hn::Set(d, 0.1), hn::Sqrt(hn::MulAdd(va, va, one))))));
+                                 hn::Le(dv, hn::Mul(hn::Set(d, 0.1), hn::Sqrt(hn::Add(one, hn::Mul(va, va)))))));
   const V hva = hn::Mul(H, va);
   const M outside = hn::Or(hn::Or(hn::Lt(H, hn::Set(d, kTinyZ)), hn::Gt(H, hn::Set(d, kHugeZ))),
                            hn::Gt(hva, hn::Set(d, kHugeZ)));
@@ -433,17 +444,17 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
       const V hd = hn::Mul(hn::Set(d, 0.5), delta);
       const V x2 = hn::Mul(hd, hd);
       V sp = hn::Set(d, -1.0 / 39916800);
-      sp = hn::MulAdd(sp, x2, hn::Set(d, 1.0 / 362880));
-      sp = hn::MulAdd(sp, x2, hn::Set(d, -1.0 / 5040));
-      sp = hn::MulAdd(sp, x2, hn::Set(d, 1.0 / 120));
-      sp = hn::MulAdd(sp, x2, hn::Set(d, -1.0 / 6));
-      const V sn = hn::MulAdd(hn::Mul(sp, x2), hd, hd);
+      sp = MulAddRounded(sp, x2, hn::Set(d, 1.0 / 362880));
+      sp = MulAddRounded(sp, x2, hn::Set(d, -1.0 / 5040));
+      sp = MulAddRounded(sp, x2, hn::Set(d, 1.0 / 120));
+      sp = MulAddRounded(sp, x2, hn::Set(d, -1.0 / 6));
+      const V sn = MulAddRounded(hn::Mul(sp, x2), hd, hd);
       V cp = hn::Set(d, -1.0 / 3628800);
-      cp = hn::MulAdd(cp, x2, hn::Set(d, 1.0 / 40320));
-      cp = hn::MulAdd(cp, x2, hn::Set(d, -1.0 / 720));
-      cp = hn::MulAdd(cp, x2, hn::Set(d, 1.0 / 24));
-      cp = hn::MulAdd(cp, x2, hn::Set(d, -0.5));
-      const V cs = hn::MulAdd(cp, x2, one);
+      cp = MulAddRounded(cp, x2, hn::Set(d, 1.0 / 40320));
+      cp = MulAddRounded(cp, x2, hn::Set(d, -1.0 / 720));
+      cp = MulAddRounded(cp, x2, hn::Set(d, 1.0 / 24));
+      cp = MulAddRounded(cp, x2, hn::Set(d, -0.5));
+      const V cs = MulAddRounded(cp, x2, one);
       // v(θa + δ) - v_a = q tan(δ/2)/(1 - v_a tan(δ/2)) = q s/(c - v_a s): one division.
       const V dvj = hn::Div(hn::Mul(q, sn), hn::Sub(cs, hn::Mul(va, sn)));
       const V f = hn::Exp(d, hn::Neg(hn::Mul(H, hn::IfThenElse(short_lanes, dvj, zero))));
@@ -534,53 +545,38 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
       }
       if (!hn::AllFalse(d, olver)) {
         // Olver: a_k M_{k-1} + b_k M_k + c_k M_{k+1} = d_k, a_k = -(k-1), b_k = -2(ik - H),
-        // c_k = k + 1, d_k = -2 B_k; elimination forward, each lane to its own K.
+        // c_k = k + 1, d_k = -2 B_k; the elimination forward, each lane to its own K, then
+        // the adjoint z = T^{-T} γ and Σ z_k d_k (trig_moment_sum's Olver route, operation for
+        // operation, each lane to its own K).
+        // Per step and lane: 1/m_k and y_k (then z_k), read by the adjoint's back substitution.
         auto& buf = w.scratch->olver;
-        const std::size_t stride = 4 * lanes;  // cp.re, cp.im, dp.re, dp.im per step
+        const std::size_t stride = 4 * lanes;
         M pending = olver;
         V sens2 = one, k_stop = zero;
-        C next = CSet(d, 0, 0), cprev = CSet(d, 0, 0), dprev = CSet(d, 0, 0);
-        C ea = a.e, eb = b.e;
+        C cprev = CSet(d, 0, 0), y = CSet(d, 0, 0);
         const V sens_limit = hn::Set(d, 1e-12 * 1e-12);
         std::size_t k = 1;
         for (;; ++k) {
           if (buf.size() < (k + 1) * stride) buf.resize(std::max(buf.size() * 2, (k + 1) * stride + 64 * stride));
           const double kd = static_cast<double>(k);
-          const C bk = CSub(CScale(eb, wb), CScale(ea, wa));
-          ea = CMul(ea, a.e);
-          eb = CMul(eb, b.e);
+          // U^T y = g: y_1 = g_1, y_k = g_k - c'_{k-1} y_{k-1} (g_k = γ_k to N, 0 beyond).
+          const C g = k <= static_cast<std::size_t>(n) ? C{gamma_re(static_cast<int>(k)), gamma_im(static_cast<int>(k))}
+                                                      : CSet(d, 0, 0);
+          y = k > 1 ? CSub(g, CMul(cprev, y)) : g;
           const C bcoef{hn::Mul(two, H), hn::Set(d, -2.0 * kd)};
-          const C dk = CScale(bk, hn::Set(d, -2.0));
-          C m = bcoef, rhs = dk;
-          if (k > 1) {
-            const V ak = hn::Set(d, -(kd - 1));
-            m = CSub(bcoef, CScale(cprev, ak));
-            rhs = CSub(dk, CScale(dprev, ak));
-          }
+          const C m = k > 1 ? CSub(bcoef, CScale(cprev, hn::Set(d, -(kd - 1)))) : bcoef;
           const C inv_m = CRecip(d, m);
           cprev = CScale(inv_m, hn::Set(d, kd + 1));
-          dprev = CMul(rhs, inv_m);
           double* row = buf.data() + k * stride;
-          hn::StoreU(cprev.re, d, row);
-          hn::StoreU(cprev.im, d, row + lanes);
-          hn::StoreU(dprev.re, d, row + 2 * lanes);
-          hn::StoreU(dprev.im, d, row + 3 * lanes);
+          hn::StoreU(inv_m.re, d, row);
+          hn::StoreU(inv_m.im, d, row + lanes);
+          hn::StoreU(y.re, d, row + 2 * lanes);
+          hn::StoreU(y.im, d, row + 3 * lanes);
           if (k >= static_cast<std::size_t>(n)) {
             sens2 = hn::IfThenElse(pending, hn::Mul(sens2, CNorm(cprev)), sens2);
             const M done = hn::And(pending, hn::Lt(sens2, sens_limit));
-            if (!hn::AllFalse(d, done)) {
-              // Boundary value M_{K+1} from the asymptotic particular solution of each end.
-              const V kk = hn::Set(d, kd + 1);
-              auto particular = [&](V wgt, const End& e, C ek) {
-                const C den{hn::Add(H, e.e.re), hn::Neg(hn::Mul(kk, e.one_minus_sin))};
-                const C p = CMul(CScale(CRecip(d, den), hn::Neg(wgt)), ek);
-                const M z = hn::Eq(wgt, zero);
-                return CSelect(z, CSet(d, 0, 0), p);
-              };
-              next = CSelect(done, CSub(particular(wb, b, eb), particular(wa, a, ea)), next);
-              k_stop = hn::IfThenElse(done, hn::Set(d, kd), k_stop);
-              pending = hn::AndNot(done, pending);
-            }
+            k_stop = hn::IfThenElse(done, hn::Set(d, kd), k_stop);
+            pending = hn::AndNot(done, pending);
             if (hn::AllFalse(d, pending)) break;
             if (k >= kBatchOlverMaxSteps) {  // left to the scalar path
               to_scalar = hn::Or(to_scalar, pending);
@@ -588,24 +584,76 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
             }
           }
         }
-        // Back substitution from each lane's K; M_1..M_N kept to sum in ascending order.
-        auto& mom = w.scratch->moments;
-        if (mom.size() < 2 * lanes * (n + 1)) mom.resize(2 * lanes * (n + 1));
+        // L^T z = y from each lane's K down: z_j = (y_j + j z_{j+1}) / m_j, z_{K+1} = 0 (z into
+        // y's place).
+        C z = CSet(d, 0, 0), z_K = CSet(d, 0, 0);
         for (std::size_t j = k; j >= 1; --j) {
-          const double* row = buf.data() + j * stride;
-          const C cj{hn::LoadU(d, row), hn::LoadU(d, row + lanes)};
-          const C dj{hn::LoadU(d, row + 2 * lanes), hn::LoadU(d, row + 3 * lanes)};
-          const C y = CSub(dj, CMul(cj, next));
-          next = CSelect(hn::Le(hn::Set(d, static_cast<double>(j)), k_stop), y, next);
-          if (j <= static_cast<std::size_t>(n)) {
-            hn::StoreU(y.re, d, mom.data() + 2 * lanes * j);
-            hn::StoreU(y.im, d, mom.data() + 2 * lanes * j + lanes);
+          double* row = buf.data() + j * stride;
+          const C mj{hn::LoadU(d, row), hn::LoadU(d, row + lanes)};
+          const C yj{hn::LoadU(d, row + 2 * lanes), hn::LoadU(d, row + 3 * lanes)};
+          const V jd = hn::Set(d, static_cast<double>(j));
+          z = CSelect(hn::Le(jd, k_stop), CMul(CAdd(yj, CScale(z, jd)), mj), CSet(d, 0, 0));
+          z_K = CSelect(hn::Eq(jd, k_stop), z, z_K);
+          hn::StoreU(z.re, d, row + 2 * lanes);
+          hn::StoreU(z.im, d, row + 3 * lanes);
+        }
+        // Σ_k z_k x^k at both ends in blocks of B (moments.cpp block_sums, lane-wise: the
+        // block Horner with the same fused multiply-adds, X = x^B by squaring, the outer
+        // Horner rounded twice per step; blocks beyond a lane's K are zero).
+        const std::size_t B = detail::kAdjointBlock;
+        const std::size_t J = (k + B - 1) / B;
+        const C xa = a.e, xb = CSelect(hn::Eq(wb, zero), CSet(d, 0, 0), b.e);
+        C Xa = xa, Xb = xb;
+        for (std::size_t sq = 1; sq < B; sq *= 2) {
+          Xa = CMul(Xa, Xa);
+          Xb = CMul(Xb, Xb);
+        }
+        C sa = CSet(d, 0, 0), sb = CSet(d, 0, 0);
+        for (std::size_t j = J; j-- > 0;) {
+          V par = zero, pai = zero, pbr = zero, pbi = zero;
+          for (std::size_t r = B; r-- > 0;) {
+            const std::size_t idx = j * B + r + 1;
+            if (idx > k) continue;  // zero coefficients leave the chain unchanged
+            const double* row = buf.data() + idx * stride;
+            const V cr = hn::LoadU(d, row + 2 * lanes), ci = hn::LoadU(d, row + 3 * lanes);
+            const V npr = hn::MulAdd(par, xa.re, hn::NegMulAdd(pai, xa.im, cr));
+            const V npi = hn::MulAdd(par, xa.im, hn::MulAdd(pai, xa.re, ci));
+            const V nqr = hn::MulAdd(pbr, xb.re, hn::NegMulAdd(pbi, xb.im, cr));
+            const V nqi = hn::MulAdd(pbr, xb.im, hn::MulAdd(pbi, xb.re, ci));
+            par = npr;
+            pai = npi;
+            pbr = nqr;
+            pbi = nqi;
           }
+          const C ta = CMul(sa, Xa), tb = CMul(sb, Xb);
+          sa = {hn::Add(ta.re, par), hn::Add(ta.im, pai)};
+          sb = {hn::Add(tb.re, pbr), hn::Add(tb.im, pbi)};
         }
-        for (int j = 1; j <= n; ++j) {
-          const C mj{hn::LoadU(d, mom.data() + 2 * lanes * j), hn::LoadU(d, mom.data() + 2 * lanes * j + lanes)};
-          sum_olver = hn::Add(sum_olver, gamma_term(j, mj));
-        }
+        const C pa = CMul(xa, sa), pb = CMul(xb, sb);
+        // Boundary value with e^{i(K+1)θ} by binary powering (moments.cpp power_double).
+        const V kk = hn::Add(k_stop, one);
+        auto power = [&](C x) {
+          C r = CSet(d, 1, 0), y = x;
+          V p = kk;
+          while (!hn::AllFalse(d, hn::Gt(p, zero))) {
+            const V half_p = hn::Floor(hn::Mul(p, hn::Set(d, 0.5)));
+            const M odd = hn::Gt(hn::Sub(p, hn::Mul(two, half_p)), zero);
+            r = CSelect(odd, CMul(r, y), r);
+            y = {hn::Sub(hn::Mul(y.re, y.re), hn::Mul(y.im, y.im)), hn::Mul(hn::Mul(two, y.re), y.im)};
+            p = half_p;
+          }
+          return r;
+        };
+        auto particular = [&](V wgt, const End& e) {
+          const C den{hn::Add(H, e.e.re), hn::Neg(hn::Mul(kk, e.one_minus_sin))};
+          const C p = CMul(CScale(CRecip(d, den), hn::Neg(wgt)), power(e.e));
+          return CSelect(hn::Eq(wgt, zero), CSet(d, 0, 0), p);
+        };
+        const C boundary = CSub(particular(wb, b), particular(wa, a));
+        const C dsum{hn::Sub(hn::Mul(wb, pb.re), hn::Mul(wa, pa.re)), hn::Sub(hn::Mul(wb, pb.im), hn::Mul(wa, pa.im))};
+        const C t = CMul(CScale(z_K, kk), boundary);
+        const C os{hn::Sub(hn::Mul(dsum.re, hn::Set(d, -2.0)), t.re), hn::Sub(hn::Mul(dsum.im, hn::Set(d, -2.0)), t.im)};
+        sum_olver = hn::Add(hn::Mul(g0, m0), hn::Mul(two, os.re));
       }
       sum = hn::IfThenElse(forward, sum_forward, sum_olver);
     }
@@ -683,6 +731,16 @@ void ClosedFormBatch(const BatchRay& ray, const double* HWY_RESTRICT sigma_t, co
 
 std::size_t BatchLanes() { return hn::Lanes(D()); }
 
+// One lane of the kernels' elementary functions, for the scalar path (expint_detail.hpp):
+// the same Highway routines on a one-lane vector of the same target, so both paths round
+// alike (each operation is lane-wise, so lane i of a wide vector gets the same bits).
+using D1 = hn::CappedTag<double, 1>;
+double LaneExp(double x) { return hn::GetLane(hn::Exp(D1(), hn::Set(D1(), x))); }
+double LaneLog(double x) { return hn::GetLane(hn::Log(D1(), hn::Set(D1(), x))); }
+double LaneAtan(double x) { return hn::GetLane(hn::Atan(D1(), hn::Set(D1(), x))); }
+double LaneSin(double x) { return hn::GetLane(hn::Sin(D1(), hn::Set(D1(), x))); }
+double LaneCos(double x) { return hn::GetLane(hn::Cos(D1(), hn::Set(D1(), x))); }
+
 }  // namespace haze::airlight::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -692,6 +750,19 @@ namespace haze::airlight {
 HWY_EXPORT(ClosedFormBatch);
 HWY_EXPORT(E1ScaledBatch);
 HWY_EXPORT(BatchLanes);
+HWY_EXPORT(LaneExp);
+HWY_EXPORT(LaneLog);
+HWY_EXPORT(LaneAtan);
+HWY_EXPORT(LaneSin);
+HWY_EXPORT(LaneCos);
+
+namespace detail {
+double lane_exp(double x) { return HWY_DYNAMIC_DISPATCH(LaneExp)(x); }
+double lane_log(double x) { return HWY_DYNAMIC_DISPATCH(LaneLog)(x); }
+double lane_atan(double x) { return HWY_DYNAMIC_DISPATCH(LaneAtan)(x); }
+double lane_sin(double x) { return HWY_DYNAMIC_DISPATCH(LaneSin)(x); }
+double lane_cos(double x) { return HWY_DYNAMIC_DISPATCH(LaneCos)(x); }
+}  // namespace detail
 
 void closed_form_batch(const BatchRay& ray, const double* sigma_t, const double* t0, const double* t1,
                        std::size_t count, double* out, unsigned char* scalar, BatchScratch& scratch) {

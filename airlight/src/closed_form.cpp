@@ -26,6 +26,7 @@
 #include <cmath>
 #include <utility>
 
+#include "expint_detail.hpp"
 #include "haze/airlight/simd.hpp"
 
 namespace haze::airlight {
@@ -214,8 +215,10 @@ double ClosedFormMethod::evaluate(double sigma_t, double t0, double t1) {
   const double sum = trig_moment_sum(ends, m_gamma, m_moments, m_workspace, m_last_route);
   if (sum == 0 || !std::isfinite(sum)) return 0;
   // e^{log prefactor} · sum, combined in the exponent so that neither factor over- or
-  // underflows on its own.
-  return std::copysign(std::exp(ends.log_prefactor + std::log(std::abs(sum))), sum);
+  // underflows on its own (with the batched kernels' exp and log, which leave exponents
+  // beyond 700 to this path).
+  const double expo = ends.log_prefactor + detail::lane_log(std::abs(sum));
+  return std::copysign(expo > 700 ? std::exp(expo) : detail::lane_exp(expo), sum);
 }
 
 }  // namespace haze::airlight

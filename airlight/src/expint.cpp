@@ -5,18 +5,24 @@
 // principal log; cut along the negative real axis).
 //
 // expint_e1_scaled(z), Re z ≥ 0, z ≠ 0
+//   Within 1e-100 ≤ |z| ≤ 1e100 each region below runs operation for operation as the
+//   batched kernels (batch.cpp) run it: their exp, log, atan, sin and cos (Highway's, on one
+//   lane; expint_detail.hpp), |z|² and 1/w written out, 1/k multiplied, the series' stopping
+//   test after every second term, the Taylor node rounded half to even and each argument's own
+//   term count, so that the scalar and batched closed forms give the same bits.
 //   |z| < 1, or |z| + Re z < 1.8 (near the negative imaginary axis, where the fraction is
 //             slowest): e^z · (power series of E_1, DLMF 6.6.2). The series' terms sum in magnitude to
 //             about e^{|z|}/|z| against |E_1| ≈ e^{-Re z}/|z|: the cancellation e^{|z|+Re z}
 //             costs 4 ulp at |z| = 1 and grows past the continued fraction's error beyond
 //             |z| ≈ 1.3 (measured: 20 ulp at 1.4, 150 ulp at 3, 7e3 at 5.5).
 //   1 ≤ |z| ≤ 5.8 (outside the series band): Taylor series about the nearest node of a
-//             grid of spacing 1/4, from S' = S - 1/z (e1_scaled_taylor); 25 terms, ≤ 3 ulp
-//             added to the node values.
+//             grid of spacing 1/4, from S' = S - 1/z (e1_scaled_taylor); up to 25 terms
+//             (fewer where ρ = |z - z0|/|z0| < 0.2 lets ρ^n fall below 1e-17), ≤ 3 ulp added
+//             to the node values.
 //   |z| > 5.8: the J-fraction 1/(z+1 - 1/(z+3 - 4/(z+5 - ...))) (DLMF 8.19.17 contracted),
 //             evaluated once from the tail with an a-priori term count (e1_cf_terms: a bound
-//             on the modified-Lentz counts measured over the half plane, 10% to spare) and
-//             Smith's reciprocal. Lentz's running product alone reached 45 ulp near
+//             on the modified-Lentz counts measured over the half plane, 10% to spare),
+//             1/t as conj(t)/|t|² inside and Smith's reciprocal for the last step. Lentz's running product alone reached 45 ulp near
 //             z = ±1.15i (~150 terms); the tail evaluation keeps ≤ 6.4 ulp. Terms: 223 at
 //             |z| = 1, 36 at |z| = 10, 16 for |z| ≥ 64. |z| up to 1e300
 //             needs no special case (the fraction is 1/(z + O(1))). Measured (callgrind, 40960 arguments
@@ -52,11 +58,13 @@
 // tests/airlight/expint_reference/make_expint_reference.py, 30-digit mpmath references
 // each confirmed by a second formula; ulp = 2^-52):
 //   function   domain (grid)                                    points  max       rms
-//   S_1        |z| < 1, Re z ≥ 0 (log |z| 1e-10..1e5 × 25 args,  1875   9.5e-16   1.8e-16
-//              dense 0.25..4)                                             (4.3 ulp)
-//   S_1        1 ≤ |z| < 10                                      1776   1.4e-15   3.1e-16
-//   S_1        10 ≤ |z| ≤ 1e5                                     874   2.9e-16   9.7e-17
-//   S_1        Re z = 0 exactly, 1e-10 ≤ |z| ≤ 1e5                362   1.4e-15   2.7e-16
+//   S_1        |z| < 1, Re z ≥ 0 (log |z| 1e-10..1e5 × 25 args,  1875   1.1e-15   2.1e-16
+//              dense 0.25..4)                                             (5.0 ulp)
+//   S_1        1 ≤ |z| < 10                                      1776   2.0e-15   2.1e-16
+//   S_1        10 ≤ |z| ≤ 1e5                                     874   2.9e-16   9.9e-17
+//   S_1        Re z = 0 exactly, 1e-10 ≤ |z| ≤ 1e5                362   1.1e-15   1.9e-16
+//   (S_1 with the kernels' elementary functions, ≤ 1-4 ulp against libm's ≤ 1: 1.4e-15 at
+//   1 ≤ |z| < 10 before.)
 //   S_n        n ≤ 200, |z| < 1 (22 radii × 5 args × 26 n)        780   3.0e-16   6.5e-17
 //   S_n        1 ≤ |z| < 10                                       650   1.4e-15   2.2e-16
 //   S_n        10 ≤ |z| < 1000                                   1040   3.1e-16   9.4e-17
@@ -107,8 +115,41 @@ complex e1_series(complex z) {
   return head - sum;
 }
 
-// 1/w by Smith's algorithm: one division, no overflow for |w| up to DBL_MAX, and none of the
-// NaN/Inf recovery of the library's complex division (w is never 0 or non-finite here).
+// Complex arithmetic written out, operation for operation as batch.cpp's CMul, CNorm and
+// CRecip (std::norm is |z|² through hypot, and std::complex may call __muldc3), for the
+// regions that the batched kernels also evaluate.
+inline complex cmul(complex a, complex b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+inline double norm2(complex a) { return a.real() * a.real() + a.imag() * a.imag(); }
+// 1/w = conj(w)/|w|² for 1e-150 < |w| < 1e150.
+inline complex recip_plain(complex w) {
+  const double s = 1.0 / norm2(w);
+  return {w.real() * s, -(w.imag() * s)};
+}
+
+// e^z E_1(z) through the power series, as batch.cpp's E1Series (the kernels' elementary
+// functions, 1/k multiplied, the stopping test after every second term).
+complex e1_series_scaled(complex z) {
+  const double r = std::sqrt(norm2(z));
+  const double arg = std::copysign(detail::lane_atan2_first_quadrant(std::abs(z.imag()), z.real()), z.imag());
+  const complex head(-k_euler - detail::lane_log(r), -arg);
+  const complex mz(-z.real(), -z.imag());
+  complex term = 1.0, sum = 0.0;
+  for (int k = 1; k < 500; k += 2) {
+    const double inv_k = 1.0 / k, inv_k1 = 1.0 / (k + 1);
+    term = cmul(term, complex(mz.real() * inv_k, mz.imag() * inv_k));
+    sum += complex(term.real() * inv_k, term.imag() * inv_k);
+    term = cmul(term, complex(mz.real() * inv_k1, mz.imag() * inv_k1));
+    const complex add(term.real() * inv_k1, term.imag() * inv_k1);
+    sum += add;
+    if (norm2(add) <= 0.25 * k_eps * k_eps * norm2(head - sum)) break;
+  }
+  const complex e1 = head - sum;
+  const double ex = detail::lane_exp(z.real());
+  return cmul(complex(ex * detail::lane_cos(z.imag()), ex * detail::lane_sin(z.imag())), e1);
+}
+
 inline complex reciprocal(complex w) {
   const double x = w.real(), y = w.imag();
   if (std::abs(x) >= std::abs(y)) {
@@ -144,14 +185,19 @@ complex e1_scaled_cf(complex z) {
   return reciprocal(t);
 }
 
-// S_n(z) by the continued fraction (DLMF 8.19.17 in its even-contracted J-fraction form)
-//   e^z E_n(z) = 1/(z+n - 1·n/(z+n+2 - 2(n+1)/(z+n+4 - ...))),
-// a_i = -i(n-1+i), b_i = z+n+2i. Converges in the plane cut along the negative real axis;
-// slowly near z = 0 on the imaginary axis. The number of terms K is found by the modified
-// Lentz algorithm (stop when the ratio of successive approximants is 1 to an ulp); the K-th
-// approximant is then re-evaluated from the tail, b_{i-1} + a_i/t, which is stable: the Lentz
-// product of K ratios accumulates K roundings (measured 30-45 ulp near |z| = 1 on the
-// imaginary axis, where K ≈ 150-700), the tail evaluation stays at a few ulp.
+// The same fraction as batch.cpp's E1Fraction (1/t as conj(t)/|t|² within the fraction, for
+// 5.8 < |z| ≤ 1e100; Smith's reciprocal for the last step, whose rounding is not damped).
+complex e1_scaled_cf_plain(complex z) {
+  const int terms = e1_cf_terms(z);
+  complex t(z.real() + static_cast<double>(1 + 2 * terms), z.imag());
+  for (int i = terms; i >= 1; --i) {
+    const double a = -static_cast<double>(i) * static_cast<double>(i);
+    const complex r = recip_plain(t);
+    t = complex((z.real() + static_cast<double>(2 * i - 1)) + a * r.real(), z.imag() + a * r.imag());
+  }
+  return reciprocal(t);
+}
+
 int en_cf_terms(int n, complex z) {
   constexpr double tiny = 1e-300;
   complex c = z + static_cast<double>(n);
@@ -251,19 +297,25 @@ const E1TaylorGrid& e1_taylor_grid() {
   return grid;
 }
 
+// The node nearest to z (rounded half to even, as the kernels' Round) and the term count of
+// its own ρ (detail::e1_taylor_term_count), as batch.cpp's E1Taylor.
 complex e1_scaled_taylor(complex z) {
   const auto& g = e1_taylor_grid();
-  const int i = static_cast<int>(std::lround(z.real() / E1TaylorGrid::step));
-  const int j = static_cast<int>(std::lround(z.imag() / E1TaylorGrid::step)) + (E1TaylorGrid::ny - 1) / 2;
-  const complex z0(i * E1TaylorGrid::step, (j - (E1TaylorGrid::ny - 1) / 2) * E1TaylorGrid::step);
-  const complex delta = z - z0;
-  const complex w = -reciprocal(z0);
-  complex a = g.value[i][j], p = 1.0, dn = 1.0, sum = a;
-  for (int n = 1; n <= 25; ++n) {
-    p *= w;
-    a = (a + p) * (1.0 / n);
-    dn *= delta;
-    sum += a * dn;
+  const int half = (E1TaylorGrid::ny - 1) / 2;
+  const double fi = std::clamp(std::nearbyint(z.real() * (1 / E1TaylorGrid::step)), 0.0, E1TaylorGrid::nx - 1.0);
+  const double fj = std::clamp(std::nearbyint(z.imag() * (1 / E1TaylorGrid::step)), -1.0 * half, 1.0 * half);
+  const complex z0(fi * E1TaylorGrid::step, fj * E1TaylorGrid::step);
+  const complex delta(z.real() - z0.real(), z.imag() - z0.imag());
+  const complex inv = reciprocal(z0);
+  const complex w(-inv.real(), -inv.imag());
+  const int terms = detail::e1_taylor_term_count(std::sqrt(norm2(delta) * norm2(inv)));
+  complex a = g.value[static_cast<int>(fi)][static_cast<int>(fj) + half], p = 1.0, dn = 1.0, sum = a;
+  for (int n = 1; n <= terms; ++n) {
+    p = cmul(p, w);
+    const double inv_n = 1.0 / n;
+    a = complex((a.real() + p.real()) * inv_n, (a.imag() + p.imag()) * inv_n);
+    dn = cmul(dn, delta);
+    sum += cmul(a, dn);
   }
   return sum;
 }
@@ -283,9 +335,15 @@ complex expint_e1_scaled(complex z) {
   // The series' cancellation is e^{|z| + Re z}: the region |z| + Re z < k_e1_series_band
   // (a parabola opening toward the negative imaginary and real axes) keeps it below e^band,
   // and takes from the fraction the points near the imaginary axis where it is slowest.
-  const double r = std::abs(z);
-  if (r < k_e1_series_radius || r + z.real() < k_e1_series_band) return std::exp(z) * e1_series(z);
-  if (r <= 5.8) return e1_scaled_taylor(z);
+  // Within 1e-100 ≤ |z| ≤ 1e100 (the batched kernels' domain) every region is evaluated
+  // operation for operation as there; outside it with libm and Smith's reciprocal.
+  const double r = std::sqrt(norm2(z));
+  if (r >= 1e-100 && r <= 1e100) {
+    if (r < k_e1_series_radius || r + z.real() < k_e1_series_band) return e1_series_scaled(z);
+    if (r <= detail::e1_taylor_radius) return e1_scaled_taylor(z);
+    return e1_scaled_cf_plain(z);
+  }
+  if (std::abs(z) < k_e1_series_radius) return std::exp(z) * e1_series(z);
   return e1_scaled_cf(z);
 }
 

@@ -1,7 +1,11 @@
 #pragma once
 // Internals of expint.cpp shared with the batched (SIMD) evaluation in batch.cpp, so that both
 // paths use the same Taylor nodes and the same continued-fraction lengths.
+#include <algorithm>
+#include <cmath>
 #include <complex>
+#include <cstddef>
+#include <numbers>
 
 namespace haze::airlight::detail {
 
@@ -14,7 +18,38 @@ inline constexpr int e1_taylor_terms = 25;
 // Taylor grid up to |z| ≤ 5.8, continued fraction beyond.
 inline constexpr double e1_series_radius = 1.0, e1_series_band = 1.8, e1_taylor_radius = 5.8;
 const std::complex<double>* e1_taylor_node_values();
+// Terms of that Taylor series for ρ = |z - z0|/|z0| (its terms fall like ρ^n): 25 for the
+// worst node (ρ ≤ 0.22); where ρ < 0.2, 1 + ⌈log 1e-17 / log ρ⌉ (the last term dropped is
+// below 1e-17 of the first; at |z0| ≥ 2, ρ ≤ 0.09: 17 terms), with the kernels' log, as
+// they form it lane by lane (E1Taylor).
+double lane_log(double x);
+inline int e1_taylor_term_count(double rho) {
+  if (!(rho < 0.2)) return e1_taylor_terms;
+  const double m = std::ceil(std::log(1e-17) / lane_log(std::max(rho, 1e-300)));
+  return static_cast<int>(std::min(m + 1.0, static_cast<double>(e1_taylor_terms)));
+}
 // Number of terms of the J-fraction evaluated for S_1 at z (|z| ≥ 1, Re z ≥ 0).
 int e1_cf_term_count(std::complex<double> z);
+
+// The elementary functions of the batched kernels on one lane (batch.cpp: Highway's exp, log,
+// atan, sin and cos, ≤ 1-4 ulp, on the best target this CPU supports). The scalar closed form
+// uses them wherever the kernels do, so that the two paths round alike: the recurrences and
+// the final sum amplify a one-ulp difference of their inputs up to ~1e3-fold.
+double lane_exp(double x);
+double lane_log(double x);
+double lane_atan(double x);
+double lane_sin(double x);
+double lane_cos(double x);
+// atan2(y, x) for x, y ≥ 0, not both 0 (the kernels' Atan2FirstQuadrant).
+inline double lane_atan2_first_quadrant(double y, double x) {
+  const double big = std::max(x, y), small = std::min(x, y);
+  const double a = lane_atan(small / big);
+  return y > x ? 0.5 * std::numbers::pi - a : a;
+}
+// Block length of the Olver adjoint's blocked sums (moments.cpp block_sums; the batched
+// kernels use the same blocks).
+inline constexpr std::size_t kAdjointBlock = 32;
+// a·b + c rounded twice (the kernels' MulAddRounded; no fused multiply-add in either path).
+inline double mul_add_rounded(double a, double b, double c) { return a * b + c; }
 
 }  // namespace haze::airlight::detail

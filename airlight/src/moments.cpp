@@ -17,9 +17,10 @@
 //                   M_{K+1} from the recurrence's asymptotic particular solution.
 //                   M_0 still comes from its closed form. trig_moment_sum (the scalar
 //                   ClosedFormMethod::evaluate) folds this solve into the segment's sum: T
-//                   depends on H only, so from the second interval at an H on, the adjoint
-//                   z = T^{-T} γ (from the first solve's pivots and K) gives each interval as
-//                   two polynomials of degree K in e^{iθa}, e^{iθb} (block_sums), no division.
+//                   depends on H only, so the first interval at an H solves the adjoint
+//                   z = T^{-T} γ with the elimination, and every interval at that H (the first
+//                   too, so that a value does not depend on what came before it) is two
+//                   polynomials of degree K in e^{iθa}, e^{iθb} (block_sums), no division.
 //  short_interval   where the difference of antiderivatives would cancel (an interval short
 //                   against the scales of e^{-Hv} and e^{iNθ}): a 12-point Gauss–Legendre rule
 //                   in θ. There the integrand's bandwidth β = (N Δθ + H Δv)/2 ≤ 2 and its
@@ -38,6 +39,8 @@
 //                   the 12-point rule on each is summed with the weight e^{-2p} of piece p.
 //                   Beyond 46/H the integrand is below e^{-46} = 1e-20 of its start.
 #include "haze/airlight/moments.hpp"
+
+#include "expint_detail.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -65,8 +68,9 @@ constexpr double kForwardLossLimit = 100;
 constexpr double kOlverSensitivity = 1e-12;
 
 // v = u + sqrt(1 + u²) without cancellation for u < 0, and s = sqrt(1 + u²).
+// (s as the batched kernels form it: sqrt(u² + 1), |u| past 1e8, where they agree with hypot.)
 inline void v_of_u(double u, double& v, double& s) {
-  s = std::hypot(1.0, u);
+  s = std::abs(u) > 1e8 ? std::abs(u) : std::sqrt(u * u + 1.0);
   v = u >= 0 ? u + s : 1.0 / (s - u);
 }
 
@@ -109,6 +113,27 @@ void moments_zero_extinction(const SegmentEnds& s, const End& a, std::span<cplx>
   }
 }
 
+// sin x and cos x for |x| ≤ 0.1 by their Taylor polynomials through x^11 and x^10 (exact to
+// < 1e-18 relative there), each step rounded as batch.cpp's short-interval route.
+inline void sin_cos_small(double x, double& sn, double& cs) {
+  using detail::mul_add_rounded;
+  const double x2 = x * x;
+  double sp = -1.0 / 39916800;
+  sp = mul_add_rounded(sp, x2, 1.0 / 362880);
+  sp = mul_add_rounded(sp, x2, -1.0 / 5040);
+  sp = mul_add_rounded(sp, x2, 1.0 / 120);
+  sp = mul_add_rounded(sp, x2, -1.0 / 6);
+  sn = mul_add_rounded(sp * x2, x, x);
+  double cp = -1.0 / 3628800;
+  cp = mul_add_rounded(cp, x2, 1.0 / 40320);
+  cp = mul_add_rounded(cp, x2, -1.0 / 720);
+  cp = mul_add_rounded(cp, x2, 1.0 / 24);
+  cp = mul_add_rounded(cp, x2, -0.5);
+  cs = mul_add_rounded(cp, x2, 1.0);
+}
+
+// On this route Δθ = 2 atan(Δv/(1 + v_a v_b)) ≤ 2Δv/(1 + v_a²) ≤ 0.2, so every node's
+// δ/2 ≤ 0.1 (and the far tail's pieces are shorter still).
 void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
   const auto& gl = gauss_legendre_12();
   for (auto& m : out) m = 0;
@@ -116,15 +141,18 @@ void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
   const double q = 1 + s.v_a * s.v_a;
   for (int j = 0; j < 12; ++j) {
     const double delta = half * (1 + gl.x[j]);  // θ_j - θa
-    // v(θa + δ) - v_a = (1 + v_a²) tan(δ/2) / (1 - v_a tan(δ/2)) (tangent addition).
-    const double t = std::tan(0.5 * delta);
-    const double dvj = q * t / (1 - s.v_a * t);
-    const double f = std::exp(-s.H * dvj);
-    const cplx e = a.e * std::polar(1.0, delta);
+    // v(θa + δ) - v_a = q tan(δ/2) / (1 - v_a tan(δ/2)) (tangent addition) = q s/(c - v_a s)
+    // with s, c the sine and cosine of δ/2; e^{iδ} = (c² - s², 2sc).
+    double sn, cs;
+    sin_cos_small(0.5 * delta, sn, cs);
+    const double dvj = q * sn / (cs - s.v_a * sn);
+    const double f = detail::lane_exp(-(s.H * dvj));
+    const cplx rot((cs - sn) * (cs + sn), 2 * (sn * cs));
+    const cplx e(a.e.real() * rot.real() - a.e.imag() * rot.imag(), a.e.real() * rot.imag() + a.e.imag() * rot.real());
     cplx ek = half * gl.w[j] * f;
     for (auto& m : out) {
       m += ek;
-      ek *= e;
+      ek = cplx(ek.real() * e.real() - ek.imag() * e.imag(), ek.real() * e.imag() + ek.imag() * e.real());
     }
   }
 }
@@ -159,8 +187,10 @@ bool moments_far_tail(const SegmentEnds& s, std::span<cplx> out, std::vector<cpl
 }
 
 // 1/w for the moderate |w| of the recurrences (no scaling needed, no library NaN recovery).
+// (|w|² written out: std::norm is hypot(re, im)², which the batched kernels do not use.)
+inline double norm2(cplx w) { return w.real() * w.real() + w.imag() * w.imag(); }
 inline cplx reciprocal(cplx w) {
-  const double s = 1 / std::norm(w);
+  const double s = 1 / norm2(w);
   return {w.real() * s, -w.imag() * s};
 }
 
@@ -175,7 +205,7 @@ double homogeneous_growth(double H, std::size_t n, double cap) {
                     (1.0 / static_cast<double>(k + 1));
     p0 = p1;
     p1 = p2;
-    g2 = std::max(g2, std::norm(p1));
+    g2 = std::max(g2, norm2(p1));
     if (g2 > cap2) break;
   }
   return std::sqrt(g2);
@@ -193,7 +223,7 @@ SegmentEnds segment_ends(const RayLightGeometry& g, double sigma_t, double t0, d
   if (std::isinf(t1)) {
     s.v_b = inf;
     s.dv = inf;
-    s.dtheta = 2 * std::atan2(1.0, s.v_a);  // θb = π/2
+    s.dtheta = 2 * detail::lane_atan2_first_quadrant(1.0, s.v_a);  // θb = π/2
     return s;
   }
   double sb;
@@ -204,7 +234,7 @@ SegmentEnds segment_ends(const RayLightGeometry& g, double sigma_t, double t0, d
   const double ssum = sa + sb;
   s.dv = du * (s.v_a / ssum + s.v_b / ssum);
   // θ = 2 atan v - π/2, so Δθ = 2 atan(Δv / (1 + v_a v_b)).
-  s.dtheta = 2 * std::atan2(s.dv, 1 + s.v_a * s.v_b);
+  s.dtheta = 2 * detail::lane_atan2_first_quadrant(s.dv, 1 + s.v_a * s.v_b);
   return s;
 }
 
@@ -225,33 +255,15 @@ OlverAdjoint& cache_entry(MomentWorkspace& ws, double H, std::size_t n) {
   return e;
 }
 
-// The adjoint solve T^T z = g, g_k = γ_k (k ≤ N), 0 beyond, from the pivots recorded by the
-// first direct solve at this H (the same elimination and stopping index K). With
-// T = L U, L lower bidiagonal (diagonal m_k, subdiagonal a_k), U unit upper (superdiagonal
-// c'_k = c_k/m_k):
+// The adjoint solve T^T z = g, g_k = γ_k (k ≤ N), 0 beyond, with the pivots of the
+// elimination at this H (and its stopping index K). With T = L U, L lower bidiagonal (diagonal
+// m_k, subdiagonal a_k), U unit upper (superdiagonal c'_k = c_k/m_k):
 //   U^T y = g:  y_k = g_k - c'_{k-1} y_{k-1};   L^T z = y:  z_k = (y_k - a_{k+1} z_{k+1}) / m_k,
-// with a_{k+1} = -k.
-void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma) {
-  const std::size_t n = e.n, K = e.K;
-  const auto& cp = e.cp;
+// with a_{k+1} = -k. The elimination leaves y in e.z (it runs in the same loop); this turns it
+// into z in place (z_k = (y_k + k z_{k+1}) / m_k, z_{K+1} = 0) and lays z out in blocks.
+void finish_adjoint(OlverAdjoint& e) {
+  const std::size_t K = e.K;
   const auto& im = e.im;
-  e.z.resize(K + 1);
-  // y into z (y_k = g_k - c'_{k-1} y_{k-1}), then z in place (z_k = (y_k + k z_{k+1}) / m_k,
-  // a_{k+1} = -k, z_{K+1} = 0).
-  double yr = 0, yi = 0;
-  for (std::size_t j = 1; j <= K; ++j) {
-    const double gr = j <= n ? gamma[j].real() : 0.0, gi = j <= n ? gamma[j].imag() : 0.0;
-    if (j == 1) {
-      yr = gr;
-      yi = gi;
-    } else {
-      const double pr = cp[j - 1].real(), pi = cp[j - 1].imag();
-      const double tr = pr * yr - pi * yi, ti = pr * yi + pi * yr;
-      yr = gr - tr;
-      yi = gi - ti;
-    }
-    e.z[j] = cplx(yr, yi);
-  }
   double zr = 0, zi = 0;
   for (std::size_t j = K; j >= 1; --j) {
     const double jd = static_cast<double>(j);
@@ -262,40 +274,25 @@ void solve_adjoint(OlverAdjoint& e, std::span<const cplx> gamma) {
     e.z[j] = cplx(zr, zi);
   }
   e.state = 2;
-  // Blocked, transposed copy for block_sums: B ≈ 2√K, J ≥ K/B a multiple of 8 (whole SIMD
+  // Blocked, transposed copy for block_sums: J ≥ K/B blocks, a multiple of 8 (whole SIMD
   // vectors; the extra blocks are zero), wr[r·J + j] = Re z_{jB+r+1}.
-  std::size_t B = 8;
-  while (B * B < 4 * K) B += 4;
+  const std::size_t B = detail::kAdjointBlock;
   const std::size_t J = ((K + B - 1) / B + 7) / 8 * 8;
-  e.block = B;
   e.blocks = J;
   e.wr.assign(B * J, 0.0);
   e.wi.assign(B * J, 0.0);
-  for (std::size_t j = 0, i = 0; i < K; ++j)
-    for (std::size_t r = 0; r < B && i < K; ++r, ++i) {
-      e.wr[r * J + j] = e.z[i + 1].real();
-      e.wi[r * J + j] = e.z[i + 1].imag();
-    }
-}
-
-// x^p by binary powering in long double on split parts (rounded once to double).
-inline cplx power(cplx x, std::size_t p) {
-  long double rr = 1, ri = 0, yr = x.real(), yi = x.imag();
-  while (p) {
-    if (p & 1) {
-      const long double tr = rr * yr - ri * yi;
-      ri = rr * yi + ri * yr;
-      rr = tr;
-    }
-    const long double tr = yr * yr - yi * yi;
-    yi = 2 * yr * yi;
-    yr = tr;
-    p >>= 1;
+  for (std::size_t i = 0; i < K; ++i) {
+    e.wr[(i % B) * J + i / B] = e.z[i + 1].real();
+    e.wi[(i % B) * J + i / B] = e.z[i + 1].imag();
   }
-  return {static_cast<double>(rr), static_cast<double>(ri)};
 }
 
-// x^p in double (for the boundary estimate, which enters multiplied by the sensitivity ~1e-12).
+inline cplx cmul(cplx a, cplx b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
+// x^p by binary powering (the boundary estimate enters multiplied by the sensitivity ~1e-12),
+// each step written out as the batched kernels do it.
 inline cplx power_double(cplx x, std::size_t p) {
   double rr = 1, ri = 0, yr = x.real(), yi = x.imag();
   while (p) {
@@ -313,35 +310,55 @@ inline cplx power_double(cplx x, std::size_t p) {
 }
 
 // Σ_{k=1}^{K} z_k x^k at the two ends x = xa, xb, blocked: with w_i = z_{i+1} and blocks of
-// B ≈ 2√K coefficients, Σ_k z_k x^k = x Σ_j q_j X^j, X = x^B, q_j = Σ_{r<B} w_{jB+r} x^r. The J
-// block polynomials run as independent Horner chains across j (SIMD lanes, simd.hpp; no
-// latency chain of length K), X comes from long double powering and the outer Horner in X
-// (J steps) runs in long double, so a chain of roundings is ~B + J long instead of K:
-// measured on the high-order table this halves the worst error of a plain double Horner.
-void block_sums(const OlverAdjoint& e, cplx xa, cplx xb, std::vector<double>& scratch, cplx& pa,
-                cplx& pb) {
-  const std::size_t B = e.block, J = e.blocks;
+// B = kAdjointBlock coefficients, Σ_k z_k x^k = x Σ_j q_j X^j, X = x^B (five squarings),
+// q_j = Σ_{r<B} w_{jB+r} x^r. The J block polynomials run as independent Horner chains across
+// j (SIMD lanes, simd.hpp; fused multiply-adds where the target has them), then the outer
+// Horner in X (J steps, rounded twice per step), so a chain of roundings is B + J long
+// instead of K and the latency chain J instead of K. The batched kernels run the same
+// operations on each lane (batch.cpp, the Olver lanes), so both paths give the same bits.
+void block_sums(std::size_t J, const std::vector<double>& wr, const std::vector<double>& wi, cplx xa, cplx xb,
+                std::vector<double>& scratch, cplx& pa, cplx& pb) {
+  const std::size_t B = detail::kAdjointBlock;
   scratch.resize(4 * J);
-  block_polynomials_2(e.wr.data(), e.wi.data(), B, J, xa, xb, scratch.data());
+  block_polynomials_2(wr.data(), wi.data(), B, J, xa, xb, scratch.data());
   const double* qar = scratch.data();
   const double* qai = qar + J;
   const double* qbr = qai + J;
   const double* qbi = qbr + J;
-  // Outer Horner in long double on split parts (no library NaN recovery in the products).
-  const cplx Xa = power(xa, B), Xb = power(xb, B);
-  const long double xar = Xa.real(), xai = Xa.imag(), xbr = Xb.real(), xbi = Xb.imag();
-  long double sar = 0, sai = 0, sbr = 0, sbi = 0;
-  for (std::size_t j = J; j-- > 0;) {
-    const long double tar = sar * xar - sai * xai + qar[j], tai = sar * xai + sai * xar + qai[j];
-    const long double tbr = sbr * xbr - sbi * xbi + qbr[j], tbi = sbr * xbi + sbi * xbr + qbi[j];
-    sar = tar;
-    sai = tai;
-    sbr = tbr;
-    sbi = tbi;
+  cplx Xa = xa, Xb = xb;
+  for (std::size_t s = 1; s < B; s *= 2) {
+    Xa = cmul(Xa, Xa);
+    Xb = cmul(Xb, Xb);
   }
-  const long double ar = xa.real(), ai = xa.imag(), br = xb.real(), bi = xb.imag();
-  pa = cplx(static_cast<double>(sar * ar - sai * ai), static_cast<double>(sar * ai + sai * ar));
-  pb = cplx(static_cast<double>(sbr * br - sbi * bi), static_cast<double>(sbr * bi + sbi * br));
+  cplx sa = 0, sb = 0;
+  for (std::size_t j = J; j-- > 0;) {
+    const cplx ta = cmul(sa, Xa), tb = cmul(sb, Xb);
+    sa = cplx(ta.real() + qar[j], ta.imag() + qai[j]);
+    sb = cplx(tb.real() + qbr[j], tb.imag() + qbi[j]);
+  }
+  pa = cmul(xa, sa);
+  pb = cmul(xb, sb);
+}
+
+// Σ_{k=1}^{N} γ_k M_k on Olver's route from the adjoint z_1..z_K in blocks:
+//   Σ z_k d_k - (K + 1) z_K M_{K+1},  d_k = -2 (w_b e^{ikθb} - w_a e^{ikθa}),
+// with M_{K+1} the asymptotic boundary value of the elimination (see moments_impl).
+cplx adjoint_sum(const OlverAdjoint& e, double H, const End& a, const End& b, double wa, double wb,
+                 std::vector<double>& scratch) {
+  const std::size_t K = e.K;
+  cplx pa, pb;
+  block_sums(e.blocks, e.wr, e.wi, a.e, wb != 0 ? b.e : cplx(0, 0), scratch, pa, pb);
+  const double kk = static_cast<double>(K + 1);
+  auto particular = [&](double w, const End& end) -> cplx {
+    if (w == 0) return 0;
+    const cplx r = reciprocal(cplx(H + end.e.real(), -(kk * end.one_minus_sin)));
+    return cmul(cplx(r.real() * -w, r.imag() * -w), power_double(end.e, K + 1));
+  };
+  const cplx boundary = particular(wb, b) - particular(wa, a);
+  const cplx d(wb * pb.real() - wa * pa.real(), wb * pb.imag() - wa * pa.imag());
+  const cplx zk(e.z[K].real() * kk, e.z[K].imag() * kk);
+  const cplx t = cmul(zk, boundary);
+  return {d.real() * -2.0 - t.real(), d.imag() * -2.0 - t.imag()};
 }
 
 // trig_moments, and with non-empty gamma trig_moment_sum's Olver route: from the second
@@ -370,7 +387,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   }
 
   const End b = end_at(s.v_b);
-  const double fb = std::isinf(s.dv) ? 0.0 : std::exp(-s.H * s.dv);  // f(θb)/f(θa)
+  const double fb = std::isinf(s.dv) ? 0.0 : detail::lane_exp(-(s.H * s.dv));  // f(θb)/f(θa)
   // J_1 = ∫_{va}^{vb} e^{-H(v - va)} / (v - i) dv = S_1(H(va - i)) - e^{-HΔv} S_1(H(vb - i)).
   cplx j1 = expint_e1_scaled(s.H * cplx(s.v_a, -1));
   if (fb > 0) j1 -= fb * expint_e1_scaled(s.H * cplx(s.v_b, -1));
@@ -405,20 +422,9 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   if (s.H < 1 && s.H * s.v_a > kForwardLossLimit && moments_far_tail(s, out, ws.piece))
     return MomentRoute::short_interval;
 
-  if (entry && entry->state >= 1) {
-    // Olver through the adjoint (trig_moment_sum): S = Σ z_k d_k - (K + 1) z_K M_{K+1},
-    // d_k = -2 (w_b e^{ikθb} - w_a e^{ikθa}), M_{K+1} the asymptotic boundary value below.
-    if (entry->state == 1) solve_adjoint(*entry, gamma);
-    const std::size_t K = entry->K;
-    cplx pa, pb;
-    block_sums(*entry, a.e, wb != 0 ? b.e : cplx(0, 0), ws.sums, pa, pb);
-    const double kk = static_cast<double>(K + 1);
-    auto particular = [&](double w, const End& e) -> cplx {
-      if (w == 0) return 0;
-      return -w * reciprocal(cplx(s.H + e.e.real(), -kk * e.one_minus_sin)) * power_double(e.e, K + 1);
-    };
-    const cplx boundary = particular(wb, b) - particular(wa, a);
-    *olver_sum = -2.0 * (wb * pb - wa * pa) - kk * entry->z[K] * boundary;
+  if (entry && entry->state == 2) {
+    // Olver through the adjoint (trig_moment_sum) of this H's elimination.
+    *olver_sum = adjoint_sum(*entry, s.H, a, b, wa, wb, ws.sums);
     *summed = true;
     return MomentRoute::olver;
   }
@@ -442,32 +448,45 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     if (k + 1 >= dp.size()) dp.resize(2 * (k + 1));
     if (k + 1 >= im.size()) im.resize(2 * (k + 1));
     const double kd = static_cast<double>(k);
-    const cplx bk = wb * eb - wa * ea;
-    ea *= a.e;
-    eb *= b.e;
     const cplx bcoef = -2.0 * cplx(-s.H, kd);
-    const cplx dk = -2.0 * bk;
     const double ak = -(kd - 1);
-    cplx m, rhs;
-    if (k == 1) {
-      m = bcoef;
-      rhs = dk;
-    } else {
-      m = bcoef - ak * cp[k - 1];
-      rhs = dk - ak * dp[k - 1];
+    if (entry) {
+      // U^T y = g in the same loop (finish_adjoint): y_1 = g_1, y_k = g_k - c'_{k-1} y_{k-1}.
+      if (k + 1 >= entry->z.size()) entry->z.resize(2 * (k + 1));
+      const cplx g = k < gamma.size() ? gamma[k] : cplx(0, 0);
+      if (k == 1) {
+        entry->z[k] = g;
+      } else {
+        const double pr = cp[k - 1].real(), pi = cp[k - 1].imag();
+        const double yr = entry->z[k - 1].real(), yi = entry->z[k - 1].imag();
+        entry->z[k] = cplx(g.real() - (pr * yr - pi * yi), g.imag() - (pr * yi + pi * yr));
+      }
     }
+    const cplx m = k == 1 ? bcoef : bcoef - ak * cp[k - 1];
     const cplx inv_m = reciprocal(m);
     im[k] = inv_m;
     cp[k] = (kd + 1) * inv_m;
-    dp[k] = rhs * inv_m;
+    if (!entry) {  // the right-hand side (the adjoint route needs none)
+      const cplx dk = -2.0 * (wb * eb - wa * ea);
+      ea *= a.e;
+      eb *= b.e;
+      dp[k] = (k == 1 ? dk : dk - ak * dp[k - 1]) * inv_m;
+    }
     if (k >= n) {
-      sensitivity2 *= std::norm(cp[k]);  // squared, to avoid a square root per step
+      sensitivity2 *= norm2(cp[k]);  // squared, to avoid a square root per step
       if (sensitivity2 < kOlverSensitivity * kOlverSensitivity || k >= k_limit) break;
     }
   }
   if (entry) {
+    // trig_moment_sum: every interval at this H (the first too) through the adjoint, so that
+    // the value does not depend on what was evaluated before, and the batched kernels (which
+    // run the same elimination, the same adjoint solve and this adjoint_sum per lane) give
+    // the same bits.
     entry->K = k;
-    entry->state = 1;
+    finish_adjoint(*entry);
+    *olver_sum = adjoint_sum(*entry, s.H, a, b, wa, wb, ws.sums);
+    *summed = true;
+    return MomentRoute::olver;
   }
   // Back substitution from the boundary value M_{K+1} estimated by the particular solution of
   // the recurrence for each end's geometric right-hand side -2 w e^{ik θ}: for k ≫ 1,

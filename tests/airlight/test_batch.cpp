@@ -5,13 +5,11 @@
 //  - Segments: on every row of the committed stress tables, the batch holds the row's segment
 //    together with other extinctions and sub-intervals of the same ray (so that lanes on
 //    different routes share a vector). The row's own lane is gated against the reference with
-//    the scalar path's gates. Every lane is compared with the scalar evaluate(): at least 80%
-//    of the lanes must agree to 1e-14 mixed error and all to 2e-12. Both paths are accurate to
-//    ~5e-13 of the reference, but they round differently (Highway's exp/log/sin/cos/atan, FMA
-//    in places), and the forward recurrence and the final Σ γ_k M_k amplify a rounding
-//    difference of the inputs by up to ~1e2-1e3 (the same amplification that bounds the
-//    scalar path's own error), so equality to 1e-14 cannot hold on every lane; the measured
-//    shares are printed. Random rays, orders 0-64 and batch sizes 1-19 add the cases the
+//    the scalar path's gates. Every lane is compared with the scalar evaluate() and must agree
+//    to 1e-14 mixed error; the share that is bit for bit equal is printed (all, by design: the
+//    scalar path uses the kernels' elementary functions and their operation order, including
+//    Olver's adjoint route, and the library is compiled without FMA contraction; see
+//    expint_detail.hpp). Random rays, orders 0-64 and batch sizes 1-19 add the cases the
 //    tables do not have. The tests count the lanes the kernels evaluated themselves and require
 //    most of them to be vectorised, so that a fall-back to scalar code cannot pass them
 //    trivially.
@@ -162,7 +160,7 @@ std::vector<Row> load(const std::string& name) {
 // ClosedFormMethod::evaluate_batch, and compares both with evaluate().
 struct Comparison {
   double worst = 0;             // batched vs scalar, mixed error
-  std::size_t lanes = 0, vectorised = 0, within_1e14 = 0, within_1e13 = 0;
+  std::size_t lanes = 0, vectorised = 0, identical = 0;
 };
 
 void compare_lanes(al::ClosedFormMethod& method, const al::RayLightGeometry& g,
@@ -190,9 +188,8 @@ void compare_lanes(al::ClosedFormMethod& method, const al::RayLightGeometry& g,
     // digits whichever path computes them).
     const double scale = std::abs(s) + 1e-3 * b + 1e-300;
     const double e = out[i] == s ? 0.0 : std::abs(out[i] - s) / scale;
-    if (e <= 1e-14) ++c.within_1e14;
-    if (e <= 1e-13) ++c.within_1e13;
-    EXPECT_LE(e, 2e-12) << "lane " << i << " sigma_t " << sig[i] << " t " << t0[i] << " " << t1[i]
+    if (out[i] == s) ++c.identical;
+    EXPECT_LE(e, 1e-14) << "lane " << i << " sigma_t " << sig[i] << " t " << t0[i] << " " << t1[i]
                         << " scalar " << s << " batched " << out[i] << " order " << method.total_order()
                         << " route " << static_cast<int>(method.last_route()) << " h " << g.h;
     c.worst = std::max(c.worst, e);
@@ -242,10 +239,8 @@ void run_table(const std::string& name, double gate_low, double gate_high, std::
     EXPECT_LE(err, r.order <= 12 ? gate_low : gate_high) << r.id << " order " << r.order;
   }
   std::printf("  %s: %zu rows, %zu lanes (%zu vectorised): batched vs scalar worst %.2e "
-              "(%.1f%% of lanes within 1e-14, %.1f%% within 1e-13), batched vs mpmath worst %.2e\n",
-              name.c_str(), table.size(), c.lanes, c.vectorised, c.worst, 100.0 * c.within_1e14 / c.lanes,
-              100.0 * c.within_1e13 / c.lanes, worst_ref);
-  EXPECT_GE(c.within_1e14, c.lanes * 8 / 10);
+              "(%zu lanes bit for bit equal), batched vs mpmath worst %.2e\n",
+              name.c_str(), table.size(), c.lanes, c.vectorised, c.worst, c.identical, worst_ref);
   if (vectorised_routes) {
     EXPECT_GE(c.vectorised, c.lanes / 2) << "most lanes must run in the vector kernels";
   }
@@ -306,9 +301,8 @@ TEST(Batch, RandomRaysOrdersAndBatchSizes) {
     compare_lanes(method, g, sig, t0, t1, max_abs(phase), max_abs(light), c);
   }
   std::printf("  random rays: %zu lanes (%zu vectorised), batched vs scalar worst mixed %.2e "
-              "(%.1f%% within 1e-14, %.1f%% within 1e-13)\n",
-              c.lanes, c.vectorised, c.worst, 100.0 * c.within_1e14 / c.lanes, 100.0 * c.within_1e13 / c.lanes);
-  EXPECT_GE(c.within_1e14, c.lanes * 8 / 10);
+              "(%zu bit for bit equal)\n",
+              c.lanes, c.vectorised, c.worst, c.identical);
   EXPECT_GE(c.vectorised, c.lanes / 2);
 }
 
@@ -343,7 +337,7 @@ TEST(Batch, PiecewiseMethodForwardsToTheBatch) {
         const double b = al::segment_bound(g, sig[i], t0[i], t1[i], phase.max_abs(), light->max_abs());
         const double e = std::abs(out[i] - s) / (std::abs(s) + 1e-3 * b + 1e-300);
         worst = std::max(worst, e);
-        EXPECT_LE(e, 2e-12) << "trial " << trial << " lane " << i;
+        EXPECT_LE(e, 1e-14) << "trial " << trial << " lane " << i;
         if (light == &cone) {
           EXPECT_EQ(out[i], s);  // compact: the same evaluate() calls
         }

@@ -6,10 +6,11 @@
 // share the ray/light geometry and the trigonometric coefficients γ_k of ClosedFormMethod's
 // prepare(). The kernels are compiled for every instruction set Highway targets and picked at
 // run time (AVX-512: 8 lanes of double, AVX2: 4, SSE4: 2). Each lane runs the algorithm of the
-// scalar path (moments.cpp, expint.cpp) with masked selects between its regions, so the two
-// paths differ by rounding only: measured over the stress tables, 89-96% of lanes agree to
-// 1e-14 mixed error, 99% to 1e-13, all to 1.3e-12, and the batched path's worst error against
-// the mpmath references is 4.95e-13 (scalar: 4.2e-13) (tests/airlight/test_batch.cpp).
+// scalar path (moments.cpp, expint.cpp) with masked selects between its regions, operation for
+// operation (the same elementary functions, no implicit fused multiply-adds), so the two paths
+// give the same bits: measured on every lane of the stress tables, random rays and extreme
+// inputs, on every compiled target, worst error against the mpmath references 7.0e-13
+// (tests/airlight/test_batch.cpp).
 //
 // Routes (moments.cpp): the forward recurrence, Olver's boundary-value solve and the
 // short-interval Gauss-Legendre rule are vectorised, with S_1 = e^z E_1 vectorised over its
@@ -50,7 +51,7 @@ struct BatchRay {
 // Scratch reused between calls (grows on the first calls only).
 struct BatchScratch {
   std::vector<double> olver;    // Olver's elimination coefficients, per step and lane
-  std::vector<double> moments;  // moments M_1..M_N of the Olver lanes
+  std::vector<double> moments;  // the short route's moments; the Olver lanes' y and z
   std::vector<double> gamma;    // per-lane mode: one vector's γ_k, k-major (re, then im)
 };
 

@@ -20,17 +20,16 @@ class ClosedFormMethod final : public SegmentMethod {
   void prepare(const RayLightGeometry& geometry, const CosinePolynomial& phase,
                const CosinePolynomial& distribution) override;
   // On Olver's route (order above ~8) the first interval at a given σt after prepare() is one
-  // Olver solve for H = σt·h (O(K) with divisions, K ≈ (√N + 7/√H)²) that keeps its pivots;
-  // the second turns them into the adjoint solution (O(K), no division); from then on each
-  // interval of the ray in that channel costs O(K) multiply-adds (trig_moment_sum in
-  // moments.hpp). The last three H (a ray's colour channels) are kept.
+  // Olver elimination for H = σt·h (O(K) with divisions, K ≈ (√N + 7/√H)²) with the adjoint
+  // solve (O(K), no division); then each interval of the ray in that channel, the first too,
+  // costs O(K) multiply-adds (trig_moment_sum in moments.hpp). The last three H (a ray's
+  // colour channels) are kept.
   double evaluate(double sigma_t, double t0, double t1) override;
   // Batched evaluate (SIMD over lanes, batch.hpp): out[i] = A(t0[i], t1[i]) at extinction
   // sigma_t[i], for segments of the last prepare()'s ray and light; the lanes are typically
-  // the colour channels times the ray's lit intervals, in any order. Equal to evaluate() up to
-  // rounding (≤ 1e-14 mixed error on ~90% of lanes, ≤ 1.3e-12 on all; as accurate against the
-  // references, see batch.hpp); lanes on non-vectorised routes (σt = 0) are evaluated by
-  // evaluate(). All spans have the same length; no allocation once the buffers have grown.
+  // the colour channels times the ray's lit intervals, in any order. Equal to evaluate() bit for
+  // bit (see batch.hpp); lanes on non-vectorised routes (σt = 0) are evaluated by evaluate().
+  // All spans have the same length; no allocation once the buffers have grown.
   void evaluate_batch(std::span<const double> sigma_t, std::span<const double> t0,
                       std::span<const double> t1, std::span<double> out);
   // The same with one sigma_t for every lane (SegmentMethod's batched form).

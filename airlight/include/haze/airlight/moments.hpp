@@ -36,18 +36,18 @@ enum class MomentRoute { zero_extinction, forward, olver, short_interval };
 
 // Per-H data of trig_moment_sum for one coefficient vector γ (see there): the route test's
 // homogeneous growth; after the first interval on Olver's route, that solve's pivots and
-// stopping index K; after the second, the adjoint solution z = T^{-T} g of Olver's tridiagonal
+// stopping index K and the adjoint solution z = T^{-T} g of Olver's tridiagonal
 // system.
 struct OlverAdjoint {
   bool valid = false;
   double H = 0;
   std::size_t n = 0;          // highest order N
   double growth = 0;          // homogeneous_growth(H, N, cap)
-  int state = 0;              // 0 nothing, 1 pivots recorded, 2 adjoint solved
-  std::size_t K = 0;          // Olver's stopping index (state ≥ 1)
+  int state = 0;              // 0 nothing yet, 2 pivots and adjoint solved
+  std::size_t K = 0;          // Olver's stopping index (state 2)
   std::vector<std::complex<double>> cp, im;  // c'_k and 1/m_k, k = 1..K
   std::vector<std::complex<double>> z;  // z_1..z_K (z[0] unused)
-  std::size_t block = 0, blocks = 0;    // z in blocks of `block`, transposed (moments.cpp)
+  std::size_t blocks = 0;               // z in blocks of kAdjointBlock, transposed (moments.cpp)
   std::vector<double> wr, wi;
 };
 
@@ -78,8 +78,9 @@ MomentRoute trig_moments(const SegmentEnds& ends, std::span<std::complex<double>
 // z = T^{-T} (γ_1..γ_N, 0, ...) (computed once per H and γ and kept in the workspace)
 //   Σ γ_k M_k = Σ_{k=1}^{K} z_k d_k - (K + 1) z_K M_{K+1},
 // two polynomials in e^{iθa} and e^{iθb} of degree K: O(K) multiply-adds per interval and no
-// division. The first interval at an H takes the direct solve (as cheap as it was) and keeps
-// its pivots; the second turns them into z (no division), and every further one only sums.
+// division. The first interval at an H runs the elimination (its pivots) with U^T y = γ in the
+// same loop and then L^T z = y; every interval at that H, the first too, only sums (so a value
+// never depends on what was evaluated before it, and equals the batched kernels' bit for bit).
 // The caller calls workspace.forget_gamma() whenever γ changes. `moments` is
 // scratch of gamma.size() entries (on the other routes it returns M_k, on Olver's only M_0).
 double trig_moment_sum(const SegmentEnds& ends, std::span<const std::complex<double>> gamma,
