@@ -548,7 +548,7 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
         // c_k = k + 1, d_k = -2 B_k; the elimination forward, each lane to its own K, then
         // the adjoint z = T^{-T} γ and Σ z_k d_k (trig_moment_sum's Olver route, operation for
         // operation, each lane to its own K).
-        // Per step and lane: 1/m_k and y_k (then z_k), read by the adjoint's back substitution.
+        // Per step and lane: b_k and a_k (then z_k), read by the adjoint's back substitution.
         auto& buf = w.scratch->olver;
         const std::size_t stride = 4 * lanes;
         M pending = olver;
@@ -567,11 +567,13 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
           const C m = k > 1 ? CSub(bcoef, CScale(cprev, hn::Set(d, -(kd - 1)))) : bcoef;
           const C inv_m = CRecip(d, m);
           cprev = CScale(inv_m, hn::Set(d, kd + 1));
+          // For L^T z = y below: z_k = a_k + b_k z_{k+1}, a_k = y_k/m_k, b_k = k/m_k.
+          const C ak = CMul(y, inv_m), bk = CScale(inv_m, hn::Set(d, kd));
           double* row = buf.data() + k * stride;
-          hn::StoreU(inv_m.re, d, row);
-          hn::StoreU(inv_m.im, d, row + lanes);
-          hn::StoreU(y.re, d, row + 2 * lanes);
-          hn::StoreU(y.im, d, row + 3 * lanes);
+          hn::StoreU(bk.re, d, row);
+          hn::StoreU(bk.im, d, row + lanes);
+          hn::StoreU(ak.re, d, row + 2 * lanes);
+          hn::StoreU(ak.im, d, row + 3 * lanes);
           if (k >= static_cast<std::size_t>(n)) {
             sens2 = hn::IfThenElse(pending, hn::Mul(sens2, CNorm(cprev)), sens2);
             const M done = hn::And(pending, hn::Lt(sens2, sens_limit));
@@ -584,24 +586,29 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
             }
           }
         }
-        // L^T z = y from each lane's K down: z_j = (y_j + j z_{j+1}) / m_j, z_{K+1} = 0 (z into
-        // y's place).
+        // L^T z = y from each lane's K down: z_j = (y_j + j z_{j+1}) / m_j, z_{K+1} = 0, as
+        // z_j = a_j + b_j z_{j+1} (moments.cpp finish_adjoint); z into a's place.
+        const std::size_t B = detail::kAdjointBlock;
+        constexpr std::size_t G = 4;  // blocks per pass of the blocked sums (independent chains)
+        const std::size_t J = (k + B * G - 1) / (B * G) * G;
+        if (buf.size() < (J * B + 1) * stride) buf.resize((J * B + 1) * stride);
+        for (std::size_t j = k + 1; j <= J * B; ++j)  // zero coefficients beyond the last K
+          std::fill_n(buf.data() + j * stride + 2 * lanes, 2 * lanes, 0.0);
         C z = CSet(d, 0, 0), z_K = CSet(d, 0, 0);
         for (std::size_t j = k; j >= 1; --j) {
           double* row = buf.data() + j * stride;
-          const C mj{hn::LoadU(d, row), hn::LoadU(d, row + lanes)};
-          const C yj{hn::LoadU(d, row + 2 * lanes), hn::LoadU(d, row + 3 * lanes)};
+          const C bj{hn::LoadU(d, row), hn::LoadU(d, row + lanes)};
+          const C aj{hn::LoadU(d, row + 2 * lanes), hn::LoadU(d, row + 3 * lanes)};
           const V jd = hn::Set(d, static_cast<double>(j));
-          z = CSelect(hn::Le(jd, k_stop), CMul(CAdd(yj, CScale(z, jd)), mj), CSet(d, 0, 0));
+          z = CSelect(hn::Le(jd, k_stop), CAdd(aj, CMul(bj, z)), CSet(d, 0, 0));
           z_K = CSelect(hn::Eq(jd, k_stop), z, z_K);
           hn::StoreU(z.re, d, row + 2 * lanes);
           hn::StoreU(z.im, d, row + 3 * lanes);
         }
         // Σ_k z_k x^k at both ends in blocks of B (moments.cpp block_sums, lane-wise: the
         // block Horner with the same fused multiply-adds, X = x^B by squaring, the outer
-        // Horner rounded twice per step; blocks beyond a lane's K are zero).
-        const std::size_t B = detail::kAdjointBlock;
-        const std::size_t J = (k + B - 1) / B;
+        // Horner rounded twice per step; coefficients beyond a lane's K are zero, which leaves
+        // a Horner chain at +0, so leading zero blocks change nothing).
         const C xa = a.e, xb = CSelect(hn::Eq(wb, zero), CSet(d, 0, 0), b.e);
         C Xa = xa, Xb = xb;
         for (std::size_t sq = 1; sq < B; sq *= 2) {
@@ -609,25 +616,33 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
           Xb = CMul(Xb, Xb);
         }
         C sa = CSet(d, 0, 0), sb = CSet(d, 0, 0);
-        for (std::size_t j = J; j-- > 0;) {
-          V par = zero, pai = zero, pbr = zero, pbi = zero;
+        // Where every lane's far end is at infinity (w_b = 0, x_b = 0) the b polynomial is 0
+        // (as the scalar path's Horner at x = 0 gives) and is skipped.
+        const bool with_b = !hn::AllTrue(d, hn::Eq(wb, zero));
+        for (std::size_t top = J; top > 0; top -= G) {
+          V par[G], pai[G], pbr[G], pbi[G];
+          for (std::size_t q = 0; q < G; ++q) par[q] = pai[q] = pbr[q] = pbi[q] = zero;
           for (std::size_t r = B; r-- > 0;) {
-            const std::size_t idx = j * B + r + 1;
-            if (idx > k) continue;  // zero coefficients leave the chain unchanged
-            const double* row = buf.data() + idx * stride;
-            const V cr = hn::LoadU(d, row + 2 * lanes), ci = hn::LoadU(d, row + 3 * lanes);
-            const V npr = hn::MulAdd(par, xa.re, hn::NegMulAdd(pai, xa.im, cr));
-            const V npi = hn::MulAdd(par, xa.im, hn::MulAdd(pai, xa.re, ci));
-            const V nqr = hn::MulAdd(pbr, xb.re, hn::NegMulAdd(pbi, xb.im, cr));
-            const V nqi = hn::MulAdd(pbr, xb.im, hn::MulAdd(pbi, xb.re, ci));
-            par = npr;
-            pai = npi;
-            pbr = nqr;
-            pbi = nqi;
+            for (std::size_t q = 0; q < G; ++q) {
+              const double* row = buf.data() + ((top - 1 - q) * B + r + 1) * stride;
+              const V cr = hn::LoadU(d, row + 2 * lanes), ci = hn::LoadU(d, row + 3 * lanes);
+              const V npr = hn::MulAdd(par[q], xa.re, hn::NegMulAdd(pai[q], xa.im, cr));
+              const V npi = hn::MulAdd(par[q], xa.im, hn::MulAdd(pai[q], xa.re, ci));
+              par[q] = npr;
+              pai[q] = npi;
+              if (with_b) {
+                const V nqr = hn::MulAdd(pbr[q], xb.re, hn::NegMulAdd(pbi[q], xb.im, cr));
+                const V nqi = hn::MulAdd(pbr[q], xb.im, hn::MulAdd(pbi[q], xb.re, ci));
+                pbr[q] = nqr;
+                pbi[q] = nqi;
+              }
+            }
           }
-          const C ta = CMul(sa, Xa), tb = CMul(sb, Xb);
-          sa = {hn::Add(ta.re, par), hn::Add(ta.im, pai)};
-          sb = {hn::Add(tb.re, pbr), hn::Add(tb.im, pbi)};
+          for (std::size_t q = 0; q < G; ++q) {  // blocks top-1, top-2, ... in the outer Horner
+            const C ta = CMul(sa, Xa), tb = CMul(sb, Xb);
+            sa = {hn::Add(ta.re, par[q]), hn::Add(ta.im, pai[q])};
+            sb = {hn::Add(tb.re, pbr[q]), hn::Add(tb.im, pbi[q])};
+          }
         }
         const C pa = CMul(xa, sa), pb = CMul(xb, sb);
         // Boundary value with e^{i(K+1)θ} by binary powering (moments.cpp power_double).

@@ -48,7 +48,7 @@ inline double lane_atan2_first_quadrant(double y, double x) {
 }
 // Block length of the Olver adjoint's blocked sums (moments.cpp block_sums; the batched
 // kernels use the same blocks).
-inline constexpr std::size_t kAdjointBlock = 32;
+inline constexpr std::size_t kAdjointBlock = 16;  // a power of two (X = x^B by squaring)
 // a·b + c rounded twice (the kernels' MulAddRounded; no fused multiply-add in either path).
 inline double mul_add_rounded(double a, double b, double c) { return a * b + c; }
 

@@ -264,13 +264,18 @@ OlverAdjoint& cache_entry(MomentWorkspace& ws, double H, std::size_t n) {
 void finish_adjoint(OlverAdjoint& e) {
   const std::size_t K = e.K;
   const auto& im = e.im;
+  // z_j = a_j + b_j z_{j+1} with a_j = y_j/m_j and b_j = j/m_j (off the latency chain), each
+  // product written out as the batched kernels form it.
   double zr = 0, zi = 0;
   for (std::size_t j = K; j >= 1; --j) {
     const double jd = static_cast<double>(j);
-    const double ur = e.z[j].real() + jd * zr, ui = e.z[j].imag() + jd * zi;
+    const double yr = e.z[j].real(), yi = e.z[j].imag();
     const double mr = im[j].real(), mi = im[j].imag();
-    zr = ur * mr - ui * mi;
-    zi = ur * mi + ui * mr;
+    const double ar = yr * mr - yi * mi, ai = yr * mi + yi * mr;
+    const double br = mr * jd, bi = mi * jd;  // (the kernels form a_j and b_j in the elimination)
+    const double tr = br * zr - bi * zi, ti = br * zi + bi * zr;
+    zr = ar + tr;
+    zi = ai + ti;
     e.z[j] = cplx(zr, zi);
   }
   e.state = 2;
@@ -310,7 +315,7 @@ inline cplx power_double(cplx x, std::size_t p) {
 }
 
 // Σ_{k=1}^{K} z_k x^k at the two ends x = xa, xb, blocked: with w_i = z_{i+1} and blocks of
-// B = kAdjointBlock coefficients, Σ_k z_k x^k = x Σ_j q_j X^j, X = x^B (five squarings),
+// B = kAdjointBlock coefficients, Σ_k z_k x^k = x Σ_j q_j X^j, X = x^B (by squaring),
 // q_j = Σ_{r<B} w_{jB+r} x^r. The J block polynomials run as independent Horner chains across
 // j (SIMD lanes, simd.hpp; fused multiply-adds where the target has them), then the outer
 // Horner in X (J steps, rounded twice per step), so a chain of roundings is B + J long
