@@ -153,8 +153,9 @@ TEST(Segments, ClosedFormHighOrder) {
 // z = T^{-T} γ, kept per H for the γ of the last prepare()). Each reference segment is cut into
 // four lit intervals, evaluated in three extinctions (the reference's and two others, as the
 // renderer's colour channels) in an interleaved order that reuses and evicts cache entries;
-// then the reference segment itself. Checks: every interval agrees with a fresh method's value
-// (no cache: the direct solve) to 1e-12 mixed error; the four intervals at the reference's σt add up to the reference
+// then the reference segment itself. Checks: every interval equals a fresh method's value (no
+// cache) bit for bit, since every interval at an H, the first too, is summed through the same
+// adjoint (a value must not depend on what was evaluated before it); the four intervals at the reference's σt add up to the reference
 // (mixed error as the other tests); a prepare() with another light of the same order on the
 // same geometry (the same H, N and pivots, whose adjoint solutions have been formed) does not
 // reuse the old light's solution.
@@ -198,15 +199,14 @@ TEST(Segments, ClosedFormCachedIntervalsMatchFreshAndReference) {
             al::ClosedFormMethod fresh;
             fresh.prepare(g, s.phase, s.distribution);
             const double f = fresh.evaluate(sig[ch], cut[j], cut[j + 1]);
-            // A fresh method takes the direct Olver solve where the cached one (from the
-            // second interval at an H on) sums through the adjoint: two roundings of the same
-            // exact value, compared in the mixed error of the tables with this interval's own
-            // bound B = max|Φ| max|D| ∫ e^{-σt(t + d)}/d² dt (conventions §3).
+            // The fresh method solves this H's system anew; the cached one reuses the adjoint
+            // of an earlier interval. The same value either way (the mixed error, with this
+            // interval's own bound B = max|Φ| max|D| ∫ e^{-σt(t + d)}/d² dt, is printed).
             const double bound = s.phase.max_abs() * s.distribution.max_abs() *
                                  unit.evaluate(sig[ch], cut[j], cut[j + 1]);
             const double d = v == f ? 0.0 : std::abs(v - f) / (std::abs(f) + 1e-3 * bound);
             worst_fresh = std::max(worst_fresh, d);
-            EXPECT_LE(d, 1e-12) << s.id << " interval " << j << " sigma_t " << sig[ch];
+            EXPECT_EQ(v, f) << s.id << " interval " << j << " sigma_t " << sig[ch];
             if (ch == 0 && pass == 1) parts[j] = v;
           }
       const double whole = s.sigma_s * s.intensity * cached.evaluate(st, s.t0, s.t1);
