@@ -447,6 +447,10 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   double sensitivity2 = 1;
   std::size_t k = 1;
   constexpr std::size_t k_limit = 1 << 20;  // cannot be reached for H > 0 (growth e^{2√(Hk)})
+  // c'_{k-1}, y_{k-1} and dp_{k-1} carried in registers: the pivot chain (a division per
+  // step) is the loop's critical path, and reading them back from the arrays put a store-to-
+  // load forwarding delay on it. The arithmetic is the same.
+  cplx c_prev = 0, y_prev = 0, d_prev = 0;
   for (;; ++k) {
     // Each buffer grows on its own (dp is shared by the cache entries' pivot buffers).
     if (k + 1 >= cp.size()) cp.resize(2 * (k + 1));
@@ -460,25 +464,28 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
       if (k + 1 >= entry->z.size()) entry->z.resize(2 * (k + 1));
       const cplx g = k < gamma.size() ? gamma[k] : cplx(0, 0);
       if (k == 1) {
-        entry->z[k] = g;
+        y_prev = g;
       } else {
-        const double pr = cp[k - 1].real(), pi = cp[k - 1].imag();
-        const double yr = entry->z[k - 1].real(), yi = entry->z[k - 1].imag();
-        entry->z[k] = cplx(g.real() - (pr * yr - pi * yi), g.imag() - (pr * yi + pi * yr));
+        const double pr = c_prev.real(), pi = c_prev.imag();
+        const double yr = y_prev.real(), yi = y_prev.imag();
+        y_prev = cplx(g.real() - (pr * yr - pi * yi), g.imag() - (pr * yi + pi * yr));
       }
+      entry->z[k] = y_prev;
     }
-    const cplx m = k == 1 ? bcoef : bcoef - ak * cp[k - 1];
+    const cplx m = k == 1 ? bcoef : bcoef - ak * c_prev;
     const cplx inv_m = reciprocal(m);
     im[k] = inv_m;
-    cp[k] = (kd + 1) * inv_m;
+    c_prev = (kd + 1) * inv_m;
+    cp[k] = c_prev;
     if (!entry) {  // the right-hand side (the adjoint route needs none)
       const cplx dk = -2.0 * (wb * eb - wa * ea);
       ea *= a.e;
       eb *= b.e;
-      dp[k] = (k == 1 ? dk : dk - ak * dp[k - 1]) * inv_m;
+      d_prev = (k == 1 ? dk : dk - ak * d_prev) * inv_m;
+      dp[k] = d_prev;
     }
     if (k >= n) {
-      sensitivity2 *= norm2(cp[k]);  // squared, to avoid a square root per step
+      sensitivity2 *= norm2(c_prev);  // squared, to avoid a square root per step
       if (sensitivity2 < kOlverSensitivity * kOlverSensitivity || k >= k_limit) break;
     }
   }
