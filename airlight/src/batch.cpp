@@ -170,7 +170,7 @@ HWY_INLINE void E1Taylor(D d, const C* zin, const M* m, C* out) {
   C a[P], delta[P], w[P], pw[P], dn[P], sum[P];
   V lane_terms[P];
   int terms = 0;
-  HWY_ALIGN double rho_lanes[kMaxLanes];
+  HWY_ALIGN double lane_counts[kMaxLanes];
   for (int p = 0; p < P; ++p) {
     const C z = CSelect(m[p], zin[p], CSet(d, 1.5, 0));
     const V fi = hn::Min(hn::Max(hn::Round(hn::Mul(z.re, hn::Set(d, 1 / step))), hn::Zero(d)),
@@ -195,8 +195,8 @@ HWY_INLINE void E1Taylor(D d, const C* zin, const M* m, C* out) {
                                    hn::Min(hn::Add(m_count, hn::Set(d, 1.0)), hn::Set(d, detail::e1_taylor_terms)),
                                    hn::Set(d, detail::e1_taylor_terms));
     lane_terms[p] = hn::IfThenElse(m[p], lane_terms[p], hn::Set(d, 1.0));
-    hn::Store(lane_terms[p], d, rho_lanes);
-    for (std::size_t i = 0; i < hn::Lanes(d); ++i) terms = std::max(terms, static_cast<int>(rho_lanes[i]));
+    hn::Store(lane_terms[p], d, lane_counts);
+    for (std::size_t i = 0; i < hn::Lanes(d); ++i) terms = std::max(terms, static_cast<int>(lane_counts[i]));
   }
   for (int n = 1; n <= terms; ++n) {
     const V inv_n = hn::Set(d, 1.0 / n);

@@ -115,18 +115,9 @@ complex e1_series(complex z) {
   return head - sum;
 }
 
-// Complex arithmetic written out, operation for operation as batch.cpp's CMul, CNorm and
-// CRecip (std::norm is |z|² through hypot, and std::complex may call __muldc3), for the
-// regions that the batched kernels also evaluate.
-inline complex cmul(complex a, complex b) {
-  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
-}
-inline double norm2(complex a) { return a.real() * a.real() + a.imag() * a.imag(); }
-// 1/w = conj(w)/|w|² for 1e-150 < |w| < 1e150.
-inline complex recip_plain(complex w) {
-  const double s = 1.0 / norm2(w);
-  return {w.real() * s, -(w.imag() * s)};
-}
+using detail::cmul;
+using detail::norm2;
+using detail::recip_plain;
 
 // e^z E_1(z) through the power series, as batch.cpp's E1Series (the kernels' elementary
 // functions, 1/k multiplied, the stopping test after every second term).

@@ -9,6 +9,15 @@
 
 namespace haze::airlight::detail {
 
+// The elementary functions of the batched kernels on one lane (batch.cpp: Highway's exp, log,
+// atan, sin and cos, ≤ 1-4 ulp, on the best target this CPU supports). The scalar closed form
+// uses them wherever the kernels do, so that the two paths round alike: the recurrences and
+// the final sum amplify a one-ulp difference of their inputs up to ~1e3-fold.
+double lane_exp(double x);
+double lane_log(double x);
+double lane_atan(double x);
+double lane_sin(double x);
+double lane_cos(double x);
 // Taylor grid of S_1 = e^z E_1 used for 1 ≤ |z| ≤ 5.8 (see e1_scaled_taylor in expint.cpp):
 // node (i, j) is z0 = (i·step, (j - (ny-1)/2)·step), stored row-major as value[i·ny + j].
 inline constexpr double e1_taylor_step = 0.25;
@@ -22,7 +31,6 @@ const std::complex<double>* e1_taylor_node_values();
 // worst node (ρ ≤ 0.22); where ρ < 0.2, 1 + ⌈log 1e-17 / log ρ⌉ (the last term dropped is
 // below 1e-17 of the first; at |z0| ≥ 2, ρ ≤ 0.09: 17 terms), with the kernels' log, as
 // they form it lane by lane (E1Taylor).
-double lane_log(double x);
 inline int e1_taylor_term_count(double rho) {
   if (!(rho < 0.2)) return e1_taylor_terms;
   const double m = std::ceil(std::log(1e-17) / lane_log(std::max(rho, 1e-300)));
@@ -31,15 +39,6 @@ inline int e1_taylor_term_count(double rho) {
 // Number of terms of the J-fraction evaluated for S_1 at z (|z| ≥ 1, Re z ≥ 0).
 int e1_cf_term_count(std::complex<double> z);
 
-// The elementary functions of the batched kernels on one lane (batch.cpp: Highway's exp, log,
-// atan, sin and cos, ≤ 1-4 ulp, on the best target this CPU supports). The scalar closed form
-// uses them wherever the kernels do, so that the two paths round alike: the recurrences and
-// the final sum amplify a one-ulp difference of their inputs up to ~1e3-fold.
-double lane_exp(double x);
-double lane_log(double x);
-double lane_atan(double x);
-double lane_sin(double x);
-double lane_cos(double x);
 // atan2(y, x) for x, y ≥ 0, not both 0 (the kernels' Atan2FirstQuadrant).
 inline double lane_atan2_first_quadrant(double y, double x) {
   const double big = std::max(x, y), small = std::min(x, y);
@@ -51,5 +50,16 @@ inline double lane_atan2_first_quadrant(double y, double x) {
 inline constexpr std::size_t kAdjointBlock = 16;  // a power of two (X = x^B by squaring)
 // a·b + c rounded twice (the kernels' MulAddRounded; no fused multiply-add in either path).
 inline double mul_add_rounded(double a, double b, double c) { return a * b + c; }
+// Complex arithmetic written out, operation for operation as batch.cpp's CMul, CNorm and
+// CRecip (std::norm is |z|² through hypot, and std::complex's product may call __muldc3).
+inline std::complex<double> cmul(std::complex<double> a, std::complex<double> b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+inline double norm2(std::complex<double> a) { return a.real() * a.real() + a.imag() * a.imag(); }
+// 1/w = conj(w)/|w|² for 1e-150 < |w| < 1e150.
+inline std::complex<double> recip_plain(std::complex<double> w) {
+  const double s = 1.0 / norm2(w);
+  return {w.real() * s, -(w.imag() * s)};
+}
 
 }  // namespace haze::airlight::detail

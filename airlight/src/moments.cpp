@@ -148,11 +148,11 @@ void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
     const double dvj = q * sn / (cs - s.v_a * sn);
     const double f = detail::lane_exp(-(s.H * dvj));
     const cplx rot((cs - sn) * (cs + sn), 2 * (sn * cs));
-    const cplx e(a.e.real() * rot.real() - a.e.imag() * rot.imag(), a.e.real() * rot.imag() + a.e.imag() * rot.real());
+    const cplx e = detail::cmul(a.e, rot);
     cplx ek = half * gl.w[j] * f;
     for (auto& m : out) {
       m += ek;
-      ek = cplx(ek.real() * e.real() - ek.imag() * e.imag(), ek.real() * e.imag() + ek.imag() * e.real());
+      ek = detail::cmul(ek, e);
     }
   }
 }
@@ -186,13 +186,11 @@ bool moments_far_tail(const SegmentEnds& s, std::span<cplx> out, std::vector<cpl
   return true;
 }
 
-// 1/w for the moderate |w| of the recurrences (no scaling needed, no library NaN recovery).
-// (|w|² written out: std::norm is hypot(re, im)², which the batched kernels do not use.)
-inline double norm2(cplx w) { return w.real() * w.real() + w.imag() * w.imag(); }
-inline cplx reciprocal(cplx w) {
-  const double s = 1 / norm2(w);
-  return {w.real() * s, -w.imag() * s};
-}
+// 1/w for the moderate |w| of the recurrences (no scaling needed, no library NaN recovery),
+// and complex products and |w|² written out as the batched kernels form them.
+using detail::cmul;
+using detail::norm2;
+inline cplx reciprocal(cplx w) { return detail::recip_plain(w); }
 
 // Growth of the recurrence's homogeneous solution p_k (p_0 = 0, p_1 = 1) up to k = n,
 // stopping early once it exceeds `cap`.
@@ -250,7 +248,7 @@ OlverAdjoint& cache_entry(MomentWorkspace& ws, double H, std::size_t n) {
   e.H = H;
   e.n = n;
   e.growth = homogeneous_growth(H, n, kForwardGrowthLimit);
-  e.state = 0;
+  e.solved = false;
   e.K = 0;
   return e;
 }
@@ -259,26 +257,22 @@ OlverAdjoint& cache_entry(MomentWorkspace& ws, double H, std::size_t n) {
 // elimination at this H (and its stopping index K). With T = L U, L lower bidiagonal (diagonal
 // m_k, subdiagonal a_k), U unit upper (superdiagonal c'_k = c_k/m_k):
 //   U^T y = g:  y_k = g_k - c'_{k-1} y_{k-1};   L^T z = y:  z_k = (y_k - a_{k+1} z_{k+1}) / m_k,
-// with a_{k+1} = -k. The elimination leaves y in e.z (it runs in the same loop); this turns it
+// with a_{k+1} = -k, from the inverse pivots im of the elimination, which leaves y in e.z (it
+// runs in the same loop); this turns it
 // into z in place (z_k = (y_k + k z_{k+1}) / m_k, z_{K+1} = 0) and lays z out in blocks.
-void finish_adjoint(OlverAdjoint& e) {
+void finish_adjoint(OlverAdjoint& e, const std::vector<cplx>& im) {
   const std::size_t K = e.K;
-  const auto& im = e.im;
   // z_j = a_j + b_j z_{j+1} with a_j = y_j/m_j and b_j = j/m_j (off the latency chain), each
   // product written out as the batched kernels form it.
-  double zr = 0, zi = 0;
+  cplx z = 0;
   for (std::size_t j = K; j >= 1; --j) {
     const double jd = static_cast<double>(j);
-    const double yr = e.z[j].real(), yi = e.z[j].imag();
-    const double mr = im[j].real(), mi = im[j].imag();
-    const double ar = yr * mr - yi * mi, ai = yr * mi + yi * mr;
-    const double br = mr * jd, bi = mi * jd;  // (the kernels form a_j and b_j in the elimination)
-    const double tr = br * zr - bi * zi, ti = br * zi + bi * zr;
-    zr = ar + tr;
-    zi = ai + ti;
-    e.z[j] = cplx(zr, zi);
+    // (the kernels form a_j and b_j in the elimination)
+    const cplx aj = cmul(e.z[j], im[j]), bj(im[j].real() * jd, im[j].imag() * jd);
+    z = aj + cmul(bj, z);
+    e.z[j] = z;
   }
-  e.state = 2;
+  e.solved = true;
   // Blocked, transposed copy for block_sums: J ≥ K/B blocks, a multiple of 8 (whole SIMD
   // vectors; the extra blocks are zero), wr[r·J + j] = Re z_{jB+r+1}.
   const std::size_t B = detail::kAdjointBlock;
@@ -290,10 +284,6 @@ void finish_adjoint(OlverAdjoint& e) {
     e.wr[(i % B) * J + i / B] = e.z[i + 1].real();
     e.wi[(i % B) * J + i / B] = e.z[i + 1].imag();
   }
-}
-
-inline cplx cmul(cplx a, cplx b) {
-  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
 }
 
 // x^p by binary powering (the boundary estimate enters multiplied by the sensitivity ~1e-12),
@@ -427,7 +417,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   if (s.H < 1 && s.H * s.v_a > kForwardLossLimit && moments_far_tail(s, out, ws.piece))
     return MomentRoute::short_interval;
 
-  if (entry && entry->state == 2) {
+  if (entry && entry->solved) {
     // Olver through the adjoint (trig_moment_sum) of this H's elimination.
     *olver_sum = adjoint_sum(*entry, s.H, a, b, wa, wb, ws.sums);
     *summed = true;
@@ -435,13 +425,15 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   }
   // Olver: equations k = 1..K-1,  a_k M_{k-1} + b_k M_k + c_k M_{k+1} = d_k with
   // a_k = -(k - 1), b_k = -2(ik - H), c_k = k + 1, d_k = -2 B_k, and M_K = 0.
-  // With a cache entry (trig_moment_sum) the pivots go straight into it: they depend on H
-  // only and serve the next interval's adjoint solve.
-  auto& cp = entry ? entry->cp : ws.c;
+  // With a cache entry (trig_moment_sum) c'_k and the right-hand side are not kept: the
+  // inverse pivots go to finish_adjoint, and only the adjoint is cached.
+  auto& cp = ws.c;
   auto& dp = ws.d;
-  auto& im = entry ? entry->im : ws.inv_m;
-  cp.resize(std::max<std::size_t>(cp.size(), n + 2));
-  dp.resize(std::max<std::size_t>(dp.size(), n + 2));
+  auto& im = ws.inv_m;
+  if (!entry) {
+    cp.resize(std::max<std::size_t>(cp.size(), n + 2));
+    dp.resize(std::max<std::size_t>(dp.size(), n + 2));
+  }
   im.resize(std::max<std::size_t>(im.size(), n + 2));
   cplx ea = a.e, eb = b.e;
   double sensitivity2 = 1;
@@ -452,9 +444,9 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   // load forwarding delay on it. The arithmetic is the same.
   cplx c_prev = 0, y_prev = 0, d_prev = 0;
   for (;; ++k) {
-    // Each buffer grows on its own (dp is shared by the cache entries' pivot buffers).
-    if (k + 1 >= cp.size()) cp.resize(2 * (k + 1));
-    if (k + 1 >= dp.size()) dp.resize(2 * (k + 1));
+    // Each buffer grows on its own.
+    if (!entry && k + 1 >= cp.size()) cp.resize(2 * (k + 1));
+    if (!entry && k + 1 >= dp.size()) dp.resize(2 * (k + 1));
     if (k + 1 >= im.size()) im.resize(2 * (k + 1));
     const double kd = static_cast<double>(k);
     const cplx bcoef = -2.0 * cplx(-s.H, kd);
@@ -466,9 +458,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
       if (k == 1) {
         y_prev = g;
       } else {
-        const double pr = c_prev.real(), pi = c_prev.imag();
-        const double yr = y_prev.real(), yi = y_prev.imag();
-        y_prev = cplx(g.real() - (pr * yr - pi * yi), g.imag() - (pr * yi + pi * yr));
+        y_prev = g - cmul(c_prev, y_prev);
       }
       entry->z[k] = y_prev;
     }
@@ -476,8 +466,8 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     const cplx inv_m = reciprocal(m);
     im[k] = inv_m;
     c_prev = (kd + 1) * inv_m;
-    cp[k] = c_prev;
-    if (!entry) {  // the right-hand side (the adjoint route needs none)
+    if (!entry) {  // c'_k and the right-hand side, for the back substitution
+      cp[k] = c_prev;
       const cplx dk = -2.0 * (wb * eb - wa * ea);
       ea *= a.e;
       eb *= b.e;
@@ -495,7 +485,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     // run the same elimination, the same adjoint solve and this adjoint_sum per lane) give
     // the same bits.
     entry->K = k;
-    finish_adjoint(*entry);
+    finish_adjoint(*entry, im);
     *olver_sum = adjoint_sum(*entry, s.H, a, b, wa, wb, ws.sums);
     *summed = true;
     return MomentRoute::olver;

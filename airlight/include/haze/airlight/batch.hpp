@@ -50,8 +50,8 @@ struct BatchRay {
 
 // Scratch reused between calls (grows on the first calls only).
 struct BatchScratch {
-  std::vector<double> olver;    // Olver's elimination coefficients, per step and lane
-  std::vector<double> moments;  // the short route's moments; the Olver lanes' y and z
+  std::vector<double> olver;    // Olver's lanes: b_k, a_k (then z_k) per step and lane
+  std::vector<double> moments;  // the short route's moments M_0..M_N
   std::vector<double> gamma;    // per-lane mode: one vector's γ_k, k-major (re, then im)
 };
 

@@ -35,17 +35,15 @@ SegmentEnds segment_ends(const RayLightGeometry& geometry, double sigma_t, doubl
 enum class MomentRoute { zero_extinction, forward, olver, short_interval };
 
 // Per-H data of trig_moment_sum for one coefficient vector γ (see there): the route test's
-// homogeneous growth; after the first interval on Olver's route, that solve's pivots and
-// stopping index K and the adjoint solution z = T^{-T} g of Olver's tridiagonal
-// system.
+// homogeneous growth; after the first interval on Olver's route, its stopping index K and the
+// adjoint solution z = T^{-T} g of Olver's tridiagonal system (also in blocks).
 struct OlverAdjoint {
   bool valid = false;
   double H = 0;
   std::size_t n = 0;          // highest order N
   double growth = 0;          // homogeneous_growth(H, N, cap)
-  int state = 0;              // 0 nothing yet, 2 pivots and adjoint solved
-  std::size_t K = 0;          // Olver's stopping index (state 2)
-  std::vector<std::complex<double>> cp, im;  // c'_k and 1/m_k, k = 1..K
+  bool solved = false;        // the elimination and the adjoint solve have run at this H
+  std::size_t K = 0;          // Olver's stopping index (when solved)
   std::vector<std::complex<double>> z;  // z_1..z_K (z[0] unused)
   std::size_t blocks = 0;               // z in blocks of kAdjointBlock, transposed (moments.cpp)
   std::vector<double> wr, wi;
