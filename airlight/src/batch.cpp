@@ -18,7 +18,9 @@
 //              route choice of trig_moments (same tests in the same order), and then per lane
 //              the short-interval Gauss-Legendre rule, the forward recurrence or Olver's
 //              boundary-value solve, each run over the vector with per-lane masks: Olver's
-//              elimination goes on until the last lane has reached its own stopping index K,
+//              elimination goes on until the last lane has reached its own stopping index K
+//              (the first of moments.cpp's three levels whose boundary estimate holds for the
+//              lane's ends, the ends' asymptotic series evaluated lane-wise as end_series does),
 //              and the adjoint's back substitution and blocked sums start each lane there.
 //              The sums Σ γ_k M_k are accumulated in the scalar order.
 //  elementary  exp, log and atan from hwy/contrib/math (≤ 1-4 ulp), sin/cos in the series
@@ -358,6 +360,46 @@ HWY_INLINE End EndAt(D d, V v) {
   return {{e_re, e_im}, oms, re_inv};
 }
 
+// moments.cpp end_series lane by lane, on the lanes of `active`: returns the lanes whose series
+// converged, with their Σ_m i^m ε_m in sum (each lane stops at its own term, as the scalar).
+HWY_INLINE M EndSeries(D d, const End& e, V H, V kk, M active, C& sum) {
+  using detail::kEndSeriesTerms;
+  const V one = hn::Set(d, 1.0), zero = hn::Zero(d);
+  const V tol = hn::Set(d, detail::kEndSeriesTolerance), diverge = hn::Set(d, detail::kEndSeriesDiverge);
+  const V q = e.one_minus_sin;
+  M act = hn::And(active, hn::Gt(q, zero));
+  const V kinv = hn::Div(one, kk), hk = hn::Mul(H, kinv), iq = hn::Div(one, hn::IfThenElse(act, q, one));
+  const V qd[4] = {hn::Neg(e.e.im), hn::Neg(e.e.re), e.e.im, e.e.re};
+  V eps[kEndSeriesTerms];
+  eps[0] = one;
+  V re = one, im = zero, prev = one;
+  M ok = hn::FirstN(d, 0);
+  for (int m = 0; m + 1 < kEndSeriesTerms && !hn::AllFalse(d, act); ++m) {
+    V acc = hn::Neg(hn::Mul(hk, eps[m]));
+    V kp = one;
+    for (int j = 1; j <= m; ++j) {
+      kp = hn::Mul(kp, kinv);
+      acc = hn::Sub(acc, hn::Mul(hn::Mul(hn::Mul(hn::Set(d, detail::binomial(m, j)), qd[j & 3]), eps[m + 1 - j]), kp));
+    }
+    const V t = hn::Mul(acc, iq);
+    eps[m + 1] = t;
+    switch ((m + 1) & 3) {  // i^{m+1} t
+      case 0: re = hn::IfThenElse(act, hn::Add(re, t), re); break;
+      case 1: im = hn::IfThenElse(act, hn::Add(im, t), im); break;
+      case 2: re = hn::IfThenElse(act, hn::Sub(re, t), re); break;
+      default: im = hn::IfThenElse(act, hn::Sub(im, t), im); break;
+    }
+    const V at = hn::Abs(t);
+    const M conv = hn::And(act, hn::And(hn::Lt(at, tol), hn::Lt(prev, tol)));
+    ok = hn::Or(ok, conv);
+    const M fail = m + 1 > 4 ? hn::And(act, hn::And(hn::Gt(at, prev), hn::Gt(at, diverge))) : hn::FirstN(d, 0);
+    act = hn::AndNot(hn::Or(conv, fail), act);
+    prev = at;
+  }
+  sum = {re, im};
+  return ok;
+}
+
 // The 12-point Gauss-Legendre rule on [-1, 1] (as in moments.cpp).
 struct GaussLegendre12 {
   std::vector<double> x, w;
@@ -553,8 +595,13 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
         const std::size_t stride = 4 * lanes;
         M pending = olver;
         V sens2 = one, k_stop = zero;
+        // Stopping levels (moments.cpp olver_route_sum): a lane stops at the first level whose
+        // boundary estimate holds for its ends; level 0 only for lanes with a finite far end.
+        const M finite_b = hn::Ne(wb, zero);
+        M open[3] = {hn::And(olver, finite_b), olver, olver};
+        M level2 = hn::FirstN(d, 0);
+        C ser_a = CSet(d, 0, 0), ser_b = CSet(d, 0, 0);
         C cprev = CSet(d, 0, 0), y = CSet(d, 0, 0);
-        const V sens_limit = hn::Set(d, 1e-12 * 1e-12);
         std::size_t k = 1;
         for (;; ++k) {
           if (buf.size() < (k + 1) * stride) buf.resize(std::max(buf.size() * 2, (k + 1) * stride + 64 * stride));
@@ -576,9 +623,25 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
           hn::StoreU(ak.im, d, row + 3 * lanes);
           if (k >= static_cast<std::size_t>(n)) {
             sens2 = hn::IfThenElse(pending, hn::Mul(sens2, CNorm(cprev)), sens2);
-            const M done = hn::And(pending, hn::Lt(sens2, sens_limit));
-            k_stop = hn::IfThenElse(done, hn::Set(d, kd), k_stop);
-            pending = hn::AndNot(done, pending);
+            for (int l = 0; l < 3; ++l) {
+              const M cross = hn::And(pending, hn::And(open[l], hn::Lt(sens2, hn::Set(d, detail::kOlverLevelSensitivity2[l]))));
+              if (hn::AllFalse(d, cross)) continue;
+              open[l] = hn::AndNot(cross, open[l]);
+              M done = cross;
+              if (l < 2) {
+                const V kk = hn::Set(d, kd + 1);
+                C sa, sb;
+                const M ok_a = EndSeries(d, a, H, kk, cross, sa);
+                const M ok_b = EndSeries(d, b, H, kk, hn::And(cross, finite_b), sb);
+                done = hn::And(ok_a, hn::Or(ok_b, hn::Not(finite_b)));
+                ser_a = CSelect(done, sa, ser_a);
+                ser_b = CSelect(done, sb, ser_b);
+              } else {
+                level2 = hn::Or(level2, cross);
+              }
+              k_stop = hn::IfThenElse(done, hn::Set(d, kd), k_stop);
+              pending = hn::AndNot(done, pending);
+            }
             if (hn::AllFalse(d, pending)) break;
             if (k >= kBatchOlverMaxSteps) {  // left to the scalar path
               to_scalar = hn::Or(to_scalar, pending);
@@ -664,7 +727,17 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
           const C p = CMul(CScale(CRecip(d, den), hn::Neg(wgt)), power(e.e));
           return CSelect(hn::Eq(wgt, zero), CSet(d, 0, 0), p);
         };
-        const C boundary = CSub(particular(wb, b), particular(wa, a));
+        // Levels 0 and 1: (i/kk)(x_a^{kk} Σ_a - f_b x_b^{kk} Σ_b) (moments.cpp series_boundary).
+        auto series = [&]() {
+          const V kinv = hn::Div(one, kk);
+          const C ta = CMul(power(a.e), ser_a);
+          const C tb = CSelect(finite_b, CScale(CMul(power(b.e), ser_b), fb), CSet(d, 0, 0));
+          const C diff = CSub(ta, tb);
+          return C{hn::Neg(hn::Mul(diff.im, kinv)), hn::Mul(diff.re, kinv)};
+        };
+        const C boundary = hn::AllFalse(d, level2)   ? series()
+                           : hn::AllTrue(d, level2) ? CSub(particular(wb, b), particular(wa, a))
+                                                    : CSelect(level2, CSub(particular(wb, b), particular(wa, a)), series());
         const C dsum{hn::Sub(hn::Mul(wb, pb.re), hn::Mul(wa, pa.re)), hn::Sub(hn::Mul(wb, pb.im), hn::Mul(wa, pa.im))};
         const C t = CMul(CScale(z_K, kk), boundary);
         const C os{hn::Sub(hn::Mul(dsum.re, hn::Set(d, -2.0)), t.re), hn::Sub(hn::Mul(dsum.im, hn::Set(d, -2.0)), t.im)};

@@ -48,6 +48,19 @@ inline double lane_atan2_first_quadrant(double y, double x) {
 // Block length of the Olver adjoint's blocked sums (moments.cpp block_sums; the batched
 // kernels use the same blocks).
 inline constexpr std::size_t kAdjointBlock = 16;  // a power of two (X = x^B by squaring)
+// Olver's boundary value from the asymptotic series of each end (moments.cpp end_series; the
+// batched kernels evaluate the same series lane by lane): at most kEndSeriesTerms terms; the
+// series has converged when two consecutive terms are below kEndSeriesTolerance of the first
+// and has failed when, past the fourth, a term above kEndSeriesDiverge grows.
+inline constexpr int kEndSeriesTerms = 40;
+inline constexpr double kEndSeriesTolerance = 1e-17, kEndSeriesDiverge = 1e-12;
+// C(m, j) for 0 ≤ j ≤ m < kEndSeriesTerms, exact in double (C(39, 19) < 2^53).
+double binomial(int m, int j);
+// Olver's stopping levels: the squared sensitivity |∂M_N/∂M_{K+1}|² below which the
+// elimination may stop at K, for level 0 (both ends finite, both series converged at K + 1),
+// level 1 (the series converged at K + 1, the far end possibly at infinity) and level 2 (any
+// ends, the one-term boundary estimate).
+inline constexpr double kOlverLevelSensitivity2[3] = {1e-4 * 1e-4, 1e-6 * 1e-6, 1e-12 * 1e-12};
 // a·b + c rounded twice (the kernels' MulAddRounded; no fused multiply-add in either path).
 inline double mul_add_rounded(double a, double b, double c) { return a * b + c; }
 // Complex arithmetic written out, operation for operation as batch.cpp's CMul, CNorm and

@@ -13,14 +13,18 @@
 //                   M_{k-1} vanishes at k = 1, the equations k ≥ 1 leave one free constant,
 //                   which multiplies the growing homogeneous solution: the bounded M_k are the
 //                   unique solution. Gaussian elimination forward (Olver 1967) to a K chosen as
-//                   it goes, when the sensitivity Π|c'_j| of M_N to M_{K+1} is < 1e-12, with
-//                   M_{K+1} from the recurrence's asymptotic particular solution.
-//                   M_0 still comes from its closed form. trig_moment_sum (the scalar
+//                   it goes, from an estimate of the boundary value M_{K+1} and the sensitivity
+//                   Π|c'_j| of M_N to it, in three levels (the first whose estimate holds):
+//                   level 0, a finite interval whose two ends' asymptotic series (end_series,
+//                   repeated integration by parts) converge at K + 1: sensitivity < 1e-4;
+//                   level 1, the same with the far end possibly at infinity: < 1e-6; level 2,
+//                   any ends, the one-term particular solution: < 1e-12. Levels 0-1 stop at
+//                   about a third of level 2's K at order 96 (~300 steps instead of ~1000 for
+//                   H ≈ 0.5). M_0 still comes from its closed form. trig_moment_sum (the scalar
 //                   ClosedFormMethod::evaluate) folds this solve into the segment's sum: T
-//                   depends on H only, so the first interval at an H solves the adjoint
-//                   z = T^{-T} γ with the elimination, and every interval at that H (the first
-//                   too, so that a value does not depend on what came before it) is two
-//                   polynomials of degree K in e^{iθa}, e^{iθb} (block_sums), no division.
+//                   depends on H only, so the elimination at an H solves the adjoint
+//                   z = T^{-T} γ per level, and every interval at that H is two polynomials of
+//                   degree K in e^{iθa}, e^{iθb} (block_sums), no division.
 //  short_interval   where the difference of antiderivatives would cancel (an interval short
 //                   against the scales of e^{-Hv} and e^{iNθ}): a 12-point Gauss–Legendre rule
 //                   in θ. There the integrand's bandwidth β = (N Δθ + H Δv)/2 ≤ 2 and its
@@ -63,10 +67,6 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 // measured, the more accurate one.)
 constexpr double kForwardGrowthLimit = 10;
 constexpr double kForwardLossLimit = 100;
-// Olver's route stops when the sensitivity of M_N to the boundary value M_{K+1} drops below
-// this (with the asymptotic boundary value below; see trig_moments).
-constexpr double kOlverSensitivity = 1e-12;
-
 // v = u + sqrt(1 + u²) without cancellation for u < 0, and s = sqrt(1 + u²).
 // (s as the batched kernels form it: sqrt(u² + 1), |u| past 1e8, where they agree with hypot.)
 inline void v_of_u(double u, double& v, double& s) {
@@ -211,6 +211,22 @@ double homogeneous_growth(double H, std::size_t n, double cap) {
 
 }  // namespace
 
+namespace detail {
+double binomial(int m, int j) {
+  struct Table {
+    double c[kEndSeriesTerms][kEndSeriesTerms] = {};
+    Table() {
+      for (int i = 0; i < kEndSeriesTerms; ++i) {
+        c[i][0] = 1;
+        for (int r = 1; r <= i; ++r) c[i][r] = c[i - 1][r - 1] + (r < i ? c[i - 1][r] : 0.0);
+      }
+    }
+  };
+  static const Table table;
+  return table.c[m][j];
+}
+}  // namespace detail
+
 SegmentEnds segment_ends(const RayLightGeometry& g, double sigma_t, double t0, double t1) {
   SegmentEnds s;
   const double h = g.h;
@@ -248,42 +264,87 @@ OlverAdjoint& cache_entry(MomentWorkspace& ws, double H, std::size_t n) {
   e.H = H;
   e.n = n;
   e.growth = homogeneous_growth(H, n, kForwardGrowthLimit);
-  e.solved = false;
-  e.K = 0;
+  e.steps = 0;
+  e.c_prev = e.y_prev = 0;
+  e.sensitivity2 = 1;
+  for (auto& K : e.K) K = 0;
+  for (auto& l : e.level) l.solved = false;
   return e;
 }
 
-// The adjoint solve T^T z = g, g_k = γ_k (k ≤ N), 0 beyond, with the pivots of the
-// elimination at this H (and its stopping index K). With T = L U, L lower bidiagonal (diagonal
-// m_k, subdiagonal a_k), U unit upper (superdiagonal c'_k = c_k/m_k):
-//   U^T y = g:  y_k = g_k - c'_{k-1} y_{k-1};   L^T z = y:  z_k = (y_k - a_{k+1} z_{k+1}) / m_k,
-// with a_{k+1} = -k, from the inverse pivots im of the elimination, which leaves y in e.z (it
-// runs in the same loop); this turns it
-// into z in place (z_k = (y_k + k z_{k+1}) / m_k, z_{K+1} = 0) and lays z out in blocks.
-void finish_adjoint(OlverAdjoint& e, const std::vector<cplx>& im) {
-  const std::size_t K = e.K;
-  // z_j = a_j + b_j z_{j+1} with a_j = y_j/m_j and b_j = j/m_j (off the latency chain), each
-  // product written out as the batched kernels form it.
+// Olver's elimination at e.H for the adjoint solve T^T z = g, g_k = γ_k (k ≤ N), 0 beyond,
+// continued from where it stopped until `level`'s stopping index is reached (recording every
+// level passed on the way). With T = L U, L lower bidiagonal (diagonal m_k, subdiagonal
+// a_k = -(k - 1)), U unit upper (superdiagonal c'_k = c_k/m_k): U^T y = g runs in the same
+// loop, y_1 = g_1, y_k = g_k - c'_{k-1} y_{k-1}; y_k and 1/m_k are kept for solve_level.
+// c'_{k-1} and y_{k-1} are carried in registers: the pivot chain (a division per step) is the
+// loop's critical path, and reading them back from memory put a store-to-load forwarding
+// delay on it.
+void eliminate(OlverAdjoint& e, int level, std::span<const cplx> gamma) {
+  constexpr std::size_t k_limit = 1 << 20;  // cannot be reached for H > 0 (growth e^{2√(Hk)})
+  const double H = e.H;
+  const std::size_t n = e.n;
+  std::size_t k = e.steps;
+  cplx c_prev = e.c_prev, y_prev = e.y_prev;
+  double sensitivity2 = e.sensitivity2;
+  while (e.K[level] == 0) {
+    ++k;
+    if (k + 1 >= e.y.size()) {
+      e.y.resize(2 * (k + 1));
+      e.inv_m.resize(2 * (k + 1));
+    }
+    const double kd = static_cast<double>(k);
+    const cplx bcoef = -2.0 * cplx(-H, kd);
+    const double ak = -(kd - 1);
+    const cplx g = k < gamma.size() ? gamma[k] : cplx(0, 0);
+    y_prev = k == 1 ? g : g - cmul(c_prev, y_prev);
+    e.y[k] = y_prev;
+    const cplx m = k == 1 ? bcoef : bcoef - ak * c_prev;
+    const cplx inv_m = reciprocal(m);
+    e.inv_m[k] = inv_m;
+    c_prev = (kd + 1) * inv_m;
+    if (k >= n) {
+      sensitivity2 *= norm2(c_prev);  // squared, to avoid a square root per step
+      for (int l = 0; l < 3; ++l)
+        if (e.K[l] == 0 && (sensitivity2 < detail::kOlverLevelSensitivity2[l] || k >= k_limit)) e.K[l] = k;
+    }
+  }
+  e.steps = k;
+  e.c_prev = c_prev;
+  e.y_prev = y_prev;
+  e.sensitivity2 = sensitivity2;
+}
+
+// L^T z = y for the system truncated at `level`'s K: z_K+1 = 0, z_j = (y_j + j z_{j+1}) / m_j
+// as z_j = a_j + b_j z_{j+1} with a_j = y_j/m_j and b_j = j/m_j (off the latency chain), each
+// product written out as the batched kernels form it; then z in blocks for block_sums.
+const OlverAdjoint::Level& solve_level(OlverAdjoint& e, int level) {
+  OlverAdjoint::Level& l = e.level[level];
+  if (l.solved) return l;
+  const std::size_t K = e.K[level];
+  if (l.z.size() < K + 1) l.z.resize(K + 1);
   cplx z = 0;
   for (std::size_t j = K; j >= 1; --j) {
     const double jd = static_cast<double>(j);
+    const cplx im = e.inv_m[j];
     // (the kernels form a_j and b_j in the elimination)
-    const cplx aj = cmul(e.z[j], im[j]), bj(im[j].real() * jd, im[j].imag() * jd);
+    const cplx aj = cmul(e.y[j], im), bj(im.real() * jd, im.imag() * jd);
     z = aj + cmul(bj, z);
-    e.z[j] = z;
+    l.z[j] = z;
   }
-  e.solved = true;
+  l.solved = true;
   // Blocked, transposed copy for block_sums: J ≥ K/B blocks, a multiple of 8 (whole SIMD
   // vectors; the extra blocks are zero), wr[r·J + j] = Re z_{jB+r+1}.
   const std::size_t B = detail::kAdjointBlock;
   const std::size_t J = ((K + B - 1) / B + 7) / 8 * 8;
-  e.blocks = J;
-  e.wr.assign(B * J, 0.0);
-  e.wi.assign(B * J, 0.0);
+  l.blocks = J;
+  l.wr.assign(B * J, 0.0);
+  l.wi.assign(B * J, 0.0);
   for (std::size_t i = 0; i < K; ++i) {
-    e.wr[(i % B) * J + i / B] = e.z[i + 1].real();
-    e.wi[(i % B) * J + i / B] = e.z[i + 1].imag();
+    l.wr[(i % B) * J + i / B] = l.z[i + 1].real();
+    l.wi[(i % B) * J + i / B] = l.z[i + 1].imag();
   }
+  return l;
 }
 
 // x^p by binary powering (the boundary estimate enters multiplied by the sensitivity ~1e-12),
@@ -335,25 +396,125 @@ void block_sums(std::size_t J, const std::vector<double>& wr, const std::vector<
   pb = cmul(xb, sb);
 }
 
-// Σ_{k=1}^{N} γ_k M_k on Olver's route from the adjoint z_1..z_K in blocks:
-//   Σ z_k d_k - (K + 1) z_K M_{K+1},  d_k = -2 (w_b e^{ikθb} - w_a e^{ikθa}),
-// with M_{K+1} the asymptotic boundary value of the elimination (see moments_impl).
-cplx adjoint_sum(const OlverAdjoint& e, double H, const End& a, const End& b, double wa, double wb,
-                 std::vector<double>& scratch) {
-  const std::size_t K = e.K;
-  cplx pa, pb;
-  block_sums(e.blocks, e.wr, e.wi, a.e, wb != 0 ? b.e : cplx(0, 0), scratch, pa, pb);
-  const double kk = static_cast<double>(K + 1);
+// Olver's boundary value M_{K+1}, by one of two estimates.
+//
+// end_series: the asymptotic expansion of each end's contribution for large k. A finite
+// interval's moment is M_k = T_k(θa) - f_b T_k(θb), T_k(θe) = ∫_{θe}^{π/2} G(θ) e^{ikθ} dθ with
+// G = f/f(θe), and repeated integration by parts (G and its derivatives vanish at π/2) gives
+//   T_k(θe) ~ -e^{ikθe} Σ_{m≥0} (-1)^m G^{(m)}(θe) / (ik)^{m+1} = e^{ikθe} (i/k) Σ_m i^m ε_m,
+// ε_m = G^{(m)}(θe)/k^m. G solves (1 - sin θ) G' = -H G, so with q = 1 - sin θ (q^{(j)} cycling
+// through -cos θ, sin θ, cos θ, -sin θ), Leibniz's rule gives the ε_m without any derivative
+// formula: ε_0 = 1,
+//   q ε_{m+1} = -(H/k) ε_m - Σ_{j=1}^{m} C(m, j) q^{(j)} ε_{m+1-j} / k^j.
+// The terms fall like max(H/(kq), 1/(k·(π/2 - θe)))^m while that is small, so the series is
+// summed until two consecutive terms are below 1e-17 of the first (converged) or stopped when
+// a term grows (failed: the end is too close to π/2 for this k; see moments_impl for what then).
+// Why the expansion can be used although the moments also contain a part that it misses: the
+// part of T_k that no integration by parts sees (a saddle point of e^{-Hv} e^{ikθ(v)} at
+// |v| ≈ √(2k/H)) is common to both ends of a finite interval and cancels in M_k exactly; for
+// an interval to infinity it remains, of size ~e^{H v_a - 2√(kH)}, but it solves the
+// homogeneous recurrence as its minimal solution, so the elimination damps its neglect by the
+// square of the sensitivity (hence level 1's tighter threshold). Measured against the
+// old estimate below and the mpmath tables: tests/airlight/test_moments.cpp and test_segments.cpp.
+bool end_series(const End& end, double H, double kk, cplx& sum) {
+  using detail::kEndSeriesTerms;
+  const double sn = end.e.imag(), cs = end.e.real(), q = end.one_minus_sin;
+  if (!(q > 0)) return false;
+  const double kinv = 1.0 / kk, hk = H * kinv, iq = 1.0 / q;
+  const double qd[4] = {-sn, -cs, sn, cs};  // q^{(j)} for j mod 4 = 0, 1, 2, 3
+  double eps[kEndSeriesTerms];
+  eps[0] = 1;
+  double re = 1, im = 0, prev = 1;
+  for (int m = 0; m + 1 < kEndSeriesTerms; ++m) {
+    double acc = -(hk * eps[m]);
+    double kp = 1;
+    for (int j = 1; j <= m; ++j) {
+      kp = kp * kinv;
+      acc = acc - ((detail::binomial(m, j) * qd[j & 3]) * eps[m + 1 - j]) * kp;
+    }
+    const double t = acc * iq;
+    eps[m + 1] = t;
+    switch ((m + 1) & 3) {  // i^{m+1} t
+      case 0: re = re + t; break;
+      case 1: im = im + t; break;
+      case 2: re = re - t; break;
+      default: im = im - t; break;
+    }
+    const double at = std::abs(t);
+    if (at < detail::kEndSeriesTolerance && prev < detail::kEndSeriesTolerance) {
+      sum = {re, im};
+      return true;
+    }
+    if (m + 1 > 4 && at > prev && at > detail::kEndSeriesDiverge) return false;
+    prev = at;
+  }
+  return false;
+}
+
+// M_{K+1} from the two ends' series sums (kk = K + 1, x^{kk} by binary powering):
+//   (i/kk) (x_a^{kk} Σ_a - f_b x_b^{kk} Σ_b),  the far end left out where w_b = 0.
+cplx series_boundary(double kk, std::size_t p, const End& a, const End& b, double fb, bool with_b, cplx sum_a,
+                     cplx sum_b) {
+  const double kinv = 1.0 / kk;
+  const cplx ta = cmul(power_double(a.e, p), sum_a);
+  cplx tb = 0;
+  if (with_b) {
+    const cplx t = cmul(power_double(b.e, p), sum_b);
+    tb = cplx(t.real() * fb, t.imag() * fb);
+  }
+  const cplx diff(ta.real() - tb.real(), ta.imag() - tb.imag());
+  return {-(diff.imag() * kinv), diff.real() * kinv};
+}
+
+// The one-term estimate (level 2, any ends): the particular solution of the recurrence for each
+// end's geometric right-hand side -2 w e^{ikθ}, for k ≫ 1
+//   M_k ≈ X_b e^{ikθb} - X_a e^{ikθa},  X = -w / (H + cos θ - ik (1 - sin θ)),
+// which cuts the error of the start from |M_K| to O(|M_K|/(K (1 - sin θ))) (measured 100-
+// 1000x), so that a sensitivity of 1e-12 leaves errors below 1e-15·max|M_k| with about half
+// the steps that M_K = 0 needs for 1e-17.
+cplx particular_boundary(double H, double kk, std::size_t p, const End& a, const End& b, double wa, double wb) {
   auto particular = [&](double w, const End& end) -> cplx {
     if (w == 0) return 0;
     const cplx r = reciprocal(cplx(H + end.e.real(), -(kk * end.one_minus_sin)));
-    return cmul(cplx(r.real() * -w, r.imag() * -w), power_double(end.e, K + 1));
+    return cmul(cplx(r.real() * -w, r.imag() * -w), power_double(end.e, p));
   };
-  const cplx boundary = particular(wb, b) - particular(wa, a);
+  return particular(wb, b) - particular(wa, a);
+}
+
+// Σ_{k=1}^{N} γ_k M_k on Olver's route from the adjoint z_1..z_K (one level's) in blocks:
+//   Σ z_k d_k - (K + 1) z_K M_{K+1},  d_k = -2 (w_b e^{ikθb} - w_a e^{ikθa}),
+// with M_{K+1} the boundary value of that level.
+cplx adjoint_sum(const OlverAdjoint::Level& l, std::size_t K, const End& a, const End& b, double wa, double wb,
+                 cplx boundary, std::vector<double>& scratch) {
+  cplx pa, pb;
+  block_sums(l.blocks, l.wr, l.wi, a.e, wb != 0 ? b.e : cplx(0, 0), scratch, pa, pb);
+  const double kk = static_cast<double>(K + 1);
   const cplx d(wb * pb.real() - wa * pa.real(), wb * pb.imag() - wa * pa.imag());
-  const cplx zk(e.z[K].real() * kk, e.z[K].imag() * kk);
+  const cplx zk(l.z[K].real() * kk, l.z[K].imag() * kk);
   const cplx t = cmul(zk, boundary);
   return {d.real() * -2.0 - t.real(), d.imag() * -2.0 - t.imag()};
+}
+
+// Olver's route for trig_moment_sum: the first level whose boundary estimate holds for these
+// ends (level 0 for a finite interval whose two series converge at its K + 1, level 1 where
+// the series converge there, level 2 otherwise), its elimination and adjoint from the cache.
+cplx olver_route_sum(OlverAdjoint& e, std::span<const cplx> gamma, const End& a, const End& b, double wa, double wb,
+               double fb, std::vector<double>& scratch) {
+  const bool with_b = wb != 0;
+  for (int level = with_b ? 0 : 1;; ++level) {
+    eliminate(e, level, gamma);
+    const std::size_t K = e.K[level];
+    const double kk = static_cast<double>(K + 1);
+    cplx boundary;
+    if (level < 2) {
+      cplx sum_a, sum_b = 0;
+      if (!end_series(a, e.H, kk, sum_a) || (with_b && !end_series(b, e.H, kk, sum_b))) continue;
+      boundary = series_boundary(kk, K + 1, a, b, fb, with_b, sum_a, sum_b);
+    } else {
+      boundary = particular_boundary(e.H, kk, K + 1, a, b, wa, wb);
+    }
+    return adjoint_sum(solve_level(e, level), K, a, b, wa, wb, boundary, scratch);
+  }
 }
 
 // trig_moments, and with non-empty gamma trig_moment_sum's Olver route: from the second
@@ -417,91 +578,66 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   if (s.H < 1 && s.H * s.v_a > kForwardLossLimit && moments_far_tail(s, out, ws.piece))
     return MomentRoute::short_interval;
 
-  if (entry && entry->solved) {
-    // Olver through the adjoint (trig_moment_sum) of this H's elimination.
-    *olver_sum = adjoint_sum(*entry, s.H, a, b, wa, wb, ws.sums);
-    *summed = true;
-    return MomentRoute::olver;
-  }
-  // Olver: equations k = 1..K-1,  a_k M_{k-1} + b_k M_k + c_k M_{k+1} = d_k with
-  // a_k = -(k - 1), b_k = -2(ik - H), c_k = k + 1, d_k = -2 B_k, and M_K = 0.
-  // With a cache entry (trig_moment_sum) c'_k and the right-hand side are not kept: the
-  // inverse pivots go to finish_adjoint, and only the adjoint is cached.
-  auto& cp = ws.c;
-  auto& dp = ws.d;
-  auto& im = ws.inv_m;
-  if (!entry) {
-    cp.resize(std::max<std::size_t>(cp.size(), n + 2));
-    dp.resize(std::max<std::size_t>(dp.size(), n + 2));
-  }
-  im.resize(std::max<std::size_t>(im.size(), n + 2));
-  cplx ea = a.e, eb = b.e;
-  double sensitivity2 = 1;
-  std::size_t k = 1;
-  constexpr std::size_t k_limit = 1 << 20;  // cannot be reached for H > 0 (growth e^{2√(Hk)})
-  // c'_{k-1}, y_{k-1} and dp_{k-1} carried in registers: the pivot chain (a division per
-  // step) is the loop's critical path, and reading them back from the arrays put a store-to-
-  // load forwarding delay on it. The arithmetic is the same.
-  cplx c_prev = 0, y_prev = 0, d_prev = 0;
-  for (;; ++k) {
-    // Each buffer grows on its own.
-    if (!entry && k + 1 >= cp.size()) cp.resize(2 * (k + 1));
-    if (!entry && k + 1 >= dp.size()) dp.resize(2 * (k + 1));
-    if (k + 1 >= im.size()) im.resize(2 * (k + 1));
-    const double kd = static_cast<double>(k);
-    const cplx bcoef = -2.0 * cplx(-s.H, kd);
-    const double ak = -(kd - 1);
-    if (entry) {
-      // U^T y = g in the same loop (finish_adjoint): y_1 = g_1, y_k = g_k - c'_{k-1} y_{k-1}.
-      if (k + 1 >= entry->z.size()) entry->z.resize(2 * (k + 1));
-      const cplx g = k < gamma.size() ? gamma[k] : cplx(0, 0);
-      if (k == 1) {
-        y_prev = g;
-      } else {
-        y_prev = g - cmul(c_prev, y_prev);
-      }
-      entry->z[k] = y_prev;
-    }
-    const cplx m = k == 1 ? bcoef : bcoef - ak * c_prev;
-    const cplx inv_m = reciprocal(m);
-    im[k] = inv_m;
-    c_prev = (kd + 1) * inv_m;
-    if (!entry) {  // c'_k and the right-hand side, for the back substitution
-      cp[k] = c_prev;
-      const cplx dk = -2.0 * (wb * eb - wa * ea);
-      ea *= a.e;
-      eb *= b.e;
-      d_prev = (k == 1 ? dk : dk - ak * d_prev) * inv_m;
-      dp[k] = d_prev;
-    }
-    if (k >= n) {
-      sensitivity2 *= norm2(c_prev);  // squared, to avoid a square root per step
-      if (sensitivity2 < kOlverSensitivity * kOlverSensitivity || k >= k_limit) break;
-    }
-  }
   if (entry) {
     // trig_moment_sum: every interval at this H (the first too) through the adjoint, so that
     // the value does not depend on what was evaluated before, and the batched kernels (which
-    // run the same elimination, the same adjoint solve and this adjoint_sum per lane) give
-    // the same bits.
-    entry->K = k;
-    finish_adjoint(*entry, im);
-    *olver_sum = adjoint_sum(*entry, s.H, a, b, wa, wb, ws.sums);
+    // run the same elimination, the same levels, the same adjoint solve and this sum per
+    // lane) give the same bits.
+    *olver_sum = olver_route_sum(*entry, gamma, a, b, wa, wb, fb, ws.sums);
     *summed = true;
     return MomentRoute::olver;
   }
-  // Back substitution from the boundary value M_{K+1} estimated by the particular solution of
-  // the recurrence for each end's geometric right-hand side -2 w e^{ik θ}: for k ≫ 1,
-  //   M_k ≈ X_b e^{ikθb} - X_a e^{ikθa},  X = -w / (H + cos θ - ik (1 - sin θ)),
-  // which cuts the error of the start from |M_K| to O(|M_K|/(K (1 - sin θ))) (measured 100-
-  // 1000x), so that a sensitivity of 1e-12 leaves errors below 1e-15·max|M_k| with about half
-  // the steps that M_K = 0 needs for 1e-17.
-  const double kk = static_cast<double>(k + 1);
-  auto particular = [&](double w, const End& e, cplx ek) -> cplx {
-    if (w == 0) return 0;
-    return -w * reciprocal(cplx(s.H + e.e.real(), -kk * e.one_minus_sin)) * ek;
-  };
-  cplx next = particular(wb, b, eb) - particular(wa, a, ea);
+  // Olver for the moments themselves: equations k = 1..K-1,
+  //   a_k M_{k-1} + b_k M_k + c_k M_{k+1} = d_k,  a_k = -(k - 1), b_k = -2(ik - H), c_k = k + 1,
+  // d_k = -2 B_k, eliminated forward to the first level whose boundary estimate holds for
+  // these ends (as olver_route_sum), then back substitution from that estimate of M_{K+1}.
+  auto& cp = ws.c;
+  auto& dp = ws.d;
+  cp.resize(std::max<std::size_t>(cp.size(), n + 2));
+  dp.resize(std::max<std::size_t>(dp.size(), n + 2));
+  cplx ea = a.e, eb = b.e;
+  double sensitivity2 = 1;
+  std::size_t k = 1;
+  constexpr std::size_t k_limit = 1 << 20;
+  const bool with_b = wb != 0;
+  bool crossed[3] = {!with_b, false, false};
+  cplx next = 0;
+  cplx c_prev = 0, d_prev = 0;
+  for (;; ++k) {
+    if (k + 1 >= cp.size()) cp.resize(2 * (k + 1));
+    if (k + 1 >= dp.size()) dp.resize(2 * (k + 1));
+    const double kd = static_cast<double>(k);
+    const cplx bcoef = -2.0 * cplx(-s.H, kd);
+    const double ak = -(kd - 1);
+    const cplx m = k == 1 ? bcoef : bcoef - ak * c_prev;
+    const cplx inv_m = reciprocal(m);
+    c_prev = (kd + 1) * inv_m;
+    cp[k] = c_prev;
+    const cplx dk = -2.0 * (wb * eb - wa * ea);
+    ea *= a.e;
+    eb *= b.e;
+    d_prev = (k == 1 ? dk : dk - ak * d_prev) * inv_m;
+    dp[k] = d_prev;
+    if (k < n) continue;
+    sensitivity2 *= norm2(c_prev);
+    bool stop = false;
+    for (int l = 0; l < 3 && !stop; ++l) {
+      if (crossed[l] || !(sensitivity2 < detail::kOlverLevelSensitivity2[l] || k >= k_limit)) continue;
+      crossed[l] = true;
+      const double kk = static_cast<double>(k + 1);
+      if (l == 2) {
+        next = particular_boundary(s.H, kk, k + 1, a, b, wa, wb);
+        stop = true;
+      } else {
+        cplx sum_a, sum_b = 0;
+        if (end_series(a, s.H, kk, sum_a) && (!with_b || end_series(b, s.H, kk, sum_b))) {
+          next = series_boundary(kk, k + 1, a, b, fb, with_b, sum_a, sum_b);
+          stop = true;
+        }
+      }
+    }
+    if (stop) break;
+  }
   for (std::size_t j = k; j >= 1; --j) {
     const cplx y = dp[j] - cp[j] * next;
     if (j <= n) out[j] = y;

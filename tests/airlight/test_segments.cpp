@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "haze/airlight/closed_form.hpp"
+#include "haze/airlight/moments.hpp"
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
 
@@ -220,6 +222,50 @@ TEST(Segments, ClosedFormCachedIntervalsMatchFreshAndReference) {
     std::printf("  %s: cached vs fresh worst %.2e, cached whole and sum of 4 intervals vs mpmath worst %.2e, "
                 "%d cached Olver intervals\n", name, worst_fresh, worst_ref, olver_hits);
     EXPECT_GT(olver_hits, 50);
+  }
+}
+
+// Olver's three stopping levels (moments.cpp: the ends' asymptotic series as the boundary
+// value with sensitivity 1e-4 for finite intervals and 1e-6 with a far end at infinity, the
+// one-term estimate with 1e-12 otherwise): every level must be taken somewhere in the two
+// tables, and each meets the tables' gates against mpmath on its own. The level an interval
+// took is read from a fresh workspace's cache (exactly one level solved per interval).
+TEST(Segments, ClosedFormOlverLevelsEachMeetTheGates) {
+  int count[3] = {0, 0, 0};
+  double worst[3] = {0, 0, 0};
+  for (const char* name : {"segments_high_order.jsonl", "segments.jsonl"}) {
+    const auto table = load(name);
+    ASSERT_GT(table.size(), 100u);
+    const bool high = std::string(name) == "segments_high_order.jsonl";
+    for (const Segment& s : table) {
+      const double st = s.sigma_s + s.sigma_a;
+      if (!(st > 0)) continue;
+      const auto g = al::ray_light_geometry(s.eye, s.dir, s.light, s.axis);
+      al::ClosedFormMethod method;
+      method.prepare(g, s.phase, s.distribution);
+      const auto& gamma = method.gamma();
+      std::vector<std::complex<double>> scratch(gamma.size());
+      al::MomentWorkspace ws;
+      al::MomentRoute route;
+      const al::SegmentEnds ends = al::segment_ends(g, st, s.t0, s.t1);
+      const double sum = al::trig_moment_sum(ends, gamma, scratch, ws, route);
+      if (route != al::MomentRoute::olver) continue;
+      int level = -1;
+      for (const auto& e : ws.per_h)
+        if (e.valid)
+          for (int l = 2; l >= 0; --l)
+            if (e.level[l].solved) level = l;
+      ASSERT_GE(level, 0) << s.id;
+      const double L = s.sigma_s * s.intensity * std::exp(ends.log_prefactor) * sum;
+      const double err = L == s.ref ? 0.0 : std::abs(L - s.ref) / (std::abs(s.ref) + 1e-3 * s.bound);
+      EXPECT_LE(err, high ? 1e-9 : (s.order <= 12 ? 1e-12 : 1e-10)) << s.id << " level " << level;
+      ++count[level];
+      worst[level] = std::max(worst[level], err);
+    }
+  }
+  for (int l = 0; l < 3; ++l) {
+    std::printf("  Olver level %d: %d segments, worst mixed error %.2e\n", l, count[l], worst[l]);
+    EXPECT_GT(count[l], 0) << "level " << l << " is not exercised by the tables";
   }
 }
 

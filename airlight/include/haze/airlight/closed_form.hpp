@@ -20,10 +20,10 @@ class ClosedFormMethod final : public SegmentMethod {
   void prepare(const RayLightGeometry& geometry, const CosinePolynomial& phase,
                const CosinePolynomial& distribution) override;
   // On Olver's route (order above ~8) the first interval at a given σt after prepare() is one
-  // Olver elimination for H = σt·h (O(K) with divisions, K ≈ (√N + 7/√H)²) with the adjoint
-  // solve (O(K), no division); then each interval of the ray in that channel, the first too,
-  // costs O(K) multiply-adds (trig_moment_sum in moments.hpp). The last three H (a ray's
-  // colour channels) are kept.
+  // Olver elimination for H = σt·h (O(K) with divisions; K grows like (√N + c/√H)², c ≈ 7-15
+  // by the stopping level, moments.cpp) with the adjoint solve (O(K), no division); then each
+  // interval of the ray in that channel, the first too, costs O(K) multiply-adds
+  // (trig_moment_sum in moments.hpp). The last three H (a ray's colour channels) are kept.
   double evaluate(double sigma_t, double t0, double t1) override;
   // Batched evaluate (SIMD over lanes, batch.hpp): out[i] = A(t0[i], t1[i]) at extinction
   // sigma_t[i], for segments of the last prepare()'s ray and light; the lanes are typically

@@ -35,23 +35,33 @@ SegmentEnds segment_ends(const RayLightGeometry& geometry, double sigma_t, doubl
 enum class MomentRoute { zero_extinction, forward, olver, short_interval };
 
 // Per-H data of trig_moment_sum for one coefficient vector γ (see there): the route test's
-// homogeneous growth; after the first interval on Olver's route, its stopping index K and the
-// adjoint solution z = T^{-T} g of Olver's tridiagonal system (also in blocks).
+// homogeneous growth; on Olver's route the elimination (resumable: it runs as far as the
+// deepest stopping level asked for so far), the stopping index K of each level it has passed,
+// and per level the adjoint solution z = T^{-T} g of Olver's tridiagonal system truncated at
+// that K (also in blocks). Every entry is a function of (H, N, γ) alone, whatever order the
+// intervals come in.
 struct OlverAdjoint {
   bool valid = false;
   double H = 0;
   std::size_t n = 0;          // highest order N
   double growth = 0;          // homogeneous_growth(H, N, cap)
-  bool solved = false;        // the elimination and the adjoint solve have run at this H
-  std::size_t K = 0;          // Olver's stopping index (when solved)
-  std::vector<std::complex<double>> z;  // z_1..z_K (z[0] unused)
-  std::size_t blocks = 0;               // z in blocks of kAdjointBlock, transposed (moments.cpp)
-  std::vector<double> wr, wi;
+  std::size_t steps = 0;      // elimination steps done
+  std::complex<double> c_prev, y_prev;  // c'_k and y_k at k = steps
+  double sensitivity2 = 1;    // Π_{N ≤ j ≤ steps} |c'_j|²
+  std::size_t K[3] = {0, 0, 0};         // each level's stopping index, 0 until reached
+  std::vector<std::complex<double>> y, inv_m;  // y_k and 1/m_k, k = 1..steps
+  struct Level {
+    bool solved = false;
+    std::vector<std::complex<double>> z;  // z_1..z_K (z[0] unused)
+    std::size_t blocks = 0;               // z in blocks of kAdjointBlock, transposed (moments.cpp)
+    std::vector<double> wr, wi;
+  };
+  Level level[3];
 };
 
 // Scratch space reused across calls (no allocation once grown).
 struct MomentWorkspace {
-  std::vector<std::complex<double>> c, d, inv_m;  // Olver's elimination coefficients
+  std::vector<std::complex<double>> c, d;  // Olver's elimination coefficients (trig_moments)
   std::vector<std::complex<double>> piece;  // the far-tail route's moments of one piece
   // trig_moment_sum's cache: the last three H (a ray's three colour channels), valid for the
   // γ of the calls since the last forget_gamma().
@@ -76,9 +86,11 @@ MomentRoute trig_moments(const SegmentEnds& ends, std::span<std::complex<double>
 // z = T^{-T} (γ_1..γ_N, 0, ...) (computed once per H and γ and kept in the workspace)
 //   Σ γ_k M_k = Σ_{k=1}^{K} z_k d_k - (K + 1) z_K M_{K+1},
 // two polynomials in e^{iθa} and e^{iθb} of degree K: O(K) multiply-adds per interval and no
-// division. The first interval at an H runs the elimination (its pivots) with U^T y = γ in the
-// same loop and then L^T z = y; every interval at that H, the first too, only sums (so a value
-// never depends on what was evaluated before it, and equals the batched kernels' bit for bit).
+// division. K is that of the first stopping level whose boundary estimate holds for the
+// interval's ends (moments.cpp); the first interval at an (H, level) runs the elimination (its
+// pivots) that far with U^T y = γ in the same loop and then L^T z = y; every interval at that
+// H and level, the first too, only sums (so a value never depends on what was evaluated
+// before it, and equals the batched kernels' bit for bit).
 // The caller calls workspace.forget_gamma() whenever γ changes. `moments` is
 // scratch of gamma.size() entries (on the other routes it returns M_k, on Olver's only M_0).
 double trig_moment_sum(const SegmentEnds& ends, std::span<const std::complex<double>> gamma,
