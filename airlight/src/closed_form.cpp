@@ -12,8 +12,9 @@
 // 2. Basis. Φ(-sin θ)·D(...) is a trigonometric polynomial of degree N = N_Φ + N_D:
 //      Σ_{k=-N}^{N} γ_k e^{ikθ},
 //    whose coefficients are bounded by max|Φ D| (unlike the monomial coefficients of eq. 20,
-//    which grow like 2^N). They come from 2N_D + 1 exact samples of D and a cached transform
-//    of Φ, once per (ray, light): they do not depend on σt, so every colour channel and every
+//    which grow like 2^N). They come from D's Legendre coefficients by Clenshaw's recurrence
+//    run on cosine-series coefficients (trig_coefficients; no sampling, no transform) and a
+//    cached set for Φ, once per (ray, light): they do not depend on σt, so every colour channel and every
 //    lit interval of the ray shares them.
 // 3. Moments. A = e^{-σt(t0+d0)}/h · [γ_0 M_0 + 2 Re Σ_{k≥1} γ_k M_k] with the trigonometric
 //    moments M_k of e^{-H (v - v_a)}; moments.cpp computes them exactly from e^z E_1(z) at the
@@ -33,115 +34,57 @@ namespace haze::airlight {
 
 using cplx = std::complex<double>;
 
+namespace {
+// Orders below which trig_coefficients runs its recurrence in plain loops.
+constexpr int kSmallOrder = 8;
+}  // namespace
+
 void trig_coefficients(const CosinePolynomial& f, double alpha, double beta, std::vector<cplx>& out,
-                       std::vector<double>& xs, std::vector<double>& fs,
-                       std::vector<cplx>& roots) {
+                       std::vector<double>& scratch) {
   const int n = f.order();
-  // m ≥ 2n + 1 equispaced samples determine a trigonometric polynomial of degree n exactly:
-  // m = 2n + 1 with a direct transform at low order, the next power of two with an FFT above
-  // (the transform is then O(n log n) instead of O(n²)).
-  const bool use_fft = n >= 16;
-  int m = 2 * n + 1;
-  if (use_fft) {
-    m = 1;
-    while (m < 2 * n + 1) m <<= 1;
-  }
-  // roots[r] = e^{-2πi r/m}, kept between calls while m does not change.
-  if (static_cast<int>(roots.size()) != m) {
-    roots.resize(m);
-    for (int r = 0; r < m; ++r) roots[r] = std::polar(1.0, -2 * M_PI * r / m);
-  }
-  xs.resize(m);
-  fs.resize(m);
-  const double inv_m = 1.0 / m;
-  // With α sin θ + β cos θ = r cos(θ - θ0), r = |(α, β)|, e^{-iθ0} = (β - iα)/r, the FFT route
-  // samples F at θ0 + 2πj/m: G_j = f(r cos(2πj/m)) is symmetric in j ↔ m - j, so only m/2 + 1
-  // evaluations of f are needed (half the Clenshaw work, the bulk of prepare() at high order).
-  // The transform Ĝ_k = m c_k e^{ikθ0} is then real (its computed imaginary part is rounding
-  // and is dropped) and c_k = e^{-ikθ0} Ĝ_k / m.
-  const double r = use_fft ? std::hypot(alpha, beta) : 0.0;
-  if (use_fft) {
-    const int half = m / 2;
-    for (int j = 0; j <= half; ++j) xs[j] = std::clamp(r * roots[j].real(), -1.0, 1.0);
-    legendre_series_batch(f.legendre().data(), n, xs.data(), fs.data(), half + 1);
-    for (int j = half + 1; j < m; ++j) fs[j] = fs[m - j];
-  } else {
-    // Sample at θ_j = 2πj/m: sin θ_j = -Im roots[j], cos θ_j = Re roots[j].
-    for (int j = 0; j < m; ++j)
-      xs[j] = std::clamp(-alpha * roots[j].imag() + beta * roots[j].real(), -1.0, 1.0);
-    legendre_series_batch(f.legendre().data(), n, xs.data(), fs.data(), m);
-  }
-  if (use_fft) {
-    // Split real and imaginary parts, bit-reversed on the copy, twiddles by stage (cached per
-    // m), then the vectorised butterflies (fft_split).
-    struct FftTables {
-      std::size_t m = 0;
-      std::vector<std::size_t> reversed;
-      std::vector<double> twr, twi, re, im;
-    };
-    // A few sizes per thread (a piecewise light's pieces may differ in order).
-    thread_local FftTables tables[4];
-    thread_local unsigned next = 0;
-    const std::size_t mm = static_cast<std::size_t>(m);
-    FftTables* found = nullptr;
-    for (auto& c : tables)
-      if (c.m == mm) found = &c;
-    if (!found) {
-      found = &tables[next];
-      next = (next + 1) % 4;
-      found->m = 0;
-    }
-    FftTables& t = *found;
-    if (t.m != mm) {
-      t.m = mm;
-      t.reversed.resize(mm);
-      for (std::size_t i = 0, j = 0; i < mm; ++i) {
-        t.reversed[i] = j;  // j = bit reversal of i
-        std::size_t bit = mm >> 1;
-        for (; j & bit; bit >>= 1) j ^= bit;
-        j ^= bit;
-      }
-      t.twr.resize(mm);
-      t.twi.resize(mm);
-      for (std::size_t len = 2; len <= mm; len <<= 1)
-        for (std::size_t j = 0; j < len / 2; ++j) {
-          t.twr[len / 2 - 1 + j] = roots[j * (mm / len)].real();
-          t.twi[len / 2 - 1 + j] = roots[j * (mm / len)].imag();
-        }
-      t.re.resize(mm);
-      t.im.resize(mm);
-    }
-    for (std::size_t i = 0; i < mm; ++i) {
-      t.re[t.reversed[i]] = fs[i];
-      t.im[i] = 0;
-    }
-    fft_split(t.re.data(), t.im.data(), mm, t.twr.data(), t.twi.data());
-    out.resize(n + 1);
-    out[0] = t.re[0] * inv_m;
-    // e^{-ikθ0} by a long double chain (one rounding per power, no drift over k).
-    const long double wr = r > 0 ? beta / static_cast<long double>(r) : 1.0L;
-    const long double wi = r > 0 ? -alpha / static_cast<long double>(r) : 0.0L;
-    long double pr = 1, pi = 0;
-    for (int k = 1; k <= n; ++k) {
-      const long double tr = pr * wr - pi * wi;
-      pi = pr * wi + pi * wr;
-      pr = tr;
-      const double g = t.re[k] * inv_m;
-      out[k] = cplx(static_cast<double>(pr) * g, static_cast<double>(pi) * g);
-    }
+  // With α sin θ + β cos θ = r cos(θ - θ0), r = |(α, β)|, e^{-iθ0} = (β - iα)/r:
+  // F(θ) = G(θ - θ0), G(φ) = f(r cos φ) = Σ_j g_j e^{ijφ} with real g_j = g_{-j}
+  // (legendre_fourier: Clenshaw's recurrence on the cosine series' coefficients, no sampling
+  // and no transform), so c_k = e^{-ikθ0} g_k.
+  const std::size_t slots = static_cast<std::size_t>(n) + 1;
+  out.resize(slots);
+  const double* c = f.legendre().data();
+  if (n == 0) {  // a constant (isotropic lights, the isotropic phase)
+    out[0] = c[0];
     return;
   }
-  // c_k = (1/m) Σ_j F_j e^{-2πi jk/m}.
-  out.assign(n + 1, cplx(0, 0));
-  for (int k = 0; k <= n; ++k) {
-    cplx sum = 0;
-    int r = 0;
-    for (int j = 0; j < m; ++j) {
-      sum += fs[j] * roots[r];
-      r += k;
-      if (r >= m) r -= m;
+  const double r = std::hypot(alpha, beta);
+  if (scratch.size() < slots + legendre_fourier_scratch(n)) scratch.resize(slots + legendre_fourier_scratch(n));
+  double* g = scratch.data();
+  if (n < kSmallOrder) {
+    // The same recurrence in plain loops (b_j at index j + 1, index 0 the mirror b_{-1} = b_1):
+    // below a few SIMD vectors the dispatched kernel's set-up costs more than it saves.
+    double buf[3][kSmallOrder + 3] = {};
+    double *b0 = buf[0], *b1 = buf[1], *b2 = buf[2];
+    for (int k = n; k >= 0; --k) {
+      const double ak = 0.5 * r * (2.0 * k + 1.0) / (k + 1.0), bk = -(k + 1.0) / (k + 2.0);
+      b1[0] = b1[2];
+      for (int j = 0; j <= n - k; ++j) b0[j + 1] = ak * (b1[j] + b1[j + 2]) + bk * b2[j + 1];
+      b0[1] += c[k];
+      double* t = b2;
+      b2 = b1;
+      b1 = b0;
+      b0 = t;
     }
-    out[k] = sum * inv_m;
+    for (int j = 0; j <= n; ++j) g[j] = b1[j + 1];
+  } else {
+    legendre_fourier(c, n, r, g, g + slots);
+  }
+  out[0] = g[0];
+  // e^{-ikθ0} by a long double chain (one rounding per power, no drift over k).
+  const long double wr = r > 0 ? beta / static_cast<long double>(r) : 1.0L;
+  const long double wi = r > 0 ? -alpha / static_cast<long double>(r) : 0.0L;
+  long double pr = 1, pi = 0;
+  for (int k = 1; k <= n; ++k) {
+    const long double tr = pr * wr - pi * wi;
+    pi = pr * wi + pi * wr;
+    pr = tr;
+    out[k] = cplx(static_cast<double>(pr) * g[k], static_cast<double>(pi) * g[k]);
   }
 }
 
@@ -151,10 +94,9 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
   // Φ(-sin θ) depends on the medium only: transform once and cache by content.
   if (m_phase_key != phase.legendre()) {
     m_phase_key = phase.legendre();
-    trig_coefficients(phase, -1.0, 0.0, m_phase_trig, m_samples_x, m_samples_f, m_phase_roots);
+    trig_coefficients(phase, -1.0, 0.0, m_phase_trig, m_samples);
   }
-  trig_coefficients(distribution, geometry.d_el, geometry.d_c, m_light_trig, m_samples_x,
-                    m_samples_f, m_light_roots);
+  trig_coefficients(distribution, geometry.d_el, geometry.d_c, m_light_trig, m_samples);
   // γ = φ * δ over k = -N..N; only k ≥ 0 is stored (γ_{-k} = conj γ_k).
   const int np = static_cast<int>(m_phase_trig.size()) - 1;
   const int nd = static_cast<int>(m_light_trig.size()) - 1;

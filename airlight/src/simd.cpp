@@ -122,44 +122,61 @@ void BlockPolynomials2(const double* HWY_RESTRICT wr, const double* HWY_RESTRICT
   }
 }
 
-// Radix-2 butterflies of fft_split (simd.hpp) on bit-reversed split data.
-void FftSplitStages(double* HWY_RESTRICT re, double* HWY_RESTRICT im, size_t m,
-                    const double* HWY_RESTRICT twr, const double* HWY_RESTRICT twi) {
+// legendre_fourier (simd.hpp): Clenshaw's recurrence for the Legendre series on cosine-series
+// coefficient vectors, B_k = c_k + α_k (r cos φ) B_{k+1} + β_k B_{k+2}, where (r cos φ)·B has
+// coefficients (r/2)(b_{j-1} + b_{j+1}), b_{-1} = b_1. Layout lane-major: coefficient j is lane
+// j / W of vector j % W (W vectors), so the neighbours j ± 1 are the same lane of the next or
+// previous vector, except across the two ends, where one lane permutation of the first or last
+// vector supplies them (b_{-1} = b_1 at lane 0, zero past the top). Every step runs over all W
+// vectors (the coefficients past B_k's degree stay zero) with same-address loads and stores
+// only (an offset layout made every step wait on store-to-load forwarding of straddled stores).
+void LegendreFourier(const double* HWY_RESTRICT c, int order, double r, double* HWY_RESTRICT out,
+                     double* HWY_RESTRICT scratch, const double* HWY_RESTRICT alpha_tab,
+                     const double* HWY_RESTRICT beta_tab) {
   const hn::ScalableTag<double> d;
-  const size_t lanes = hn::Lanes(d);
-  for (size_t len = 2; len <= m; len <<= 1) {
-    const size_t half = len / 2;
-    const double* wr = twr + half - 1;  // stage twiddles e^{-2πi j/len}, j < half
-    const double* wi = twi + half - 1;
-    if (half >= lanes) {
-      for (size_t i = 0; i < m; i += len)
-        for (size_t j = 0; j < half; j += lanes) {
-          double* pr = re + i + j;
-          double* pi = im + i + j;
-          const auto ar = hn::LoadU(d, pr), ai = hn::LoadU(d, pi);
-          const auto br = hn::LoadU(d, pr + half), bi = hn::LoadU(d, pi + half);
-          const auto cr = hn::LoadU(d, wr + j), ci = hn::LoadU(d, wi + j);
-          const auto vr = hn::Sub(hn::Mul(br, cr), hn::Mul(bi, ci));
-          const auto vi = hn::Add(hn::Mul(br, ci), hn::Mul(bi, cr));
-          hn::StoreU(hn::Add(ar, vr), d, pr);
-          hn::StoreU(hn::Add(ai, vi), d, pi);
-          hn::StoreU(hn::Sub(ar, vr), d, pr + half);
-          hn::StoreU(hn::Sub(ai, vi), d, pi + half);
-        }
-    } else {
-      for (size_t i = 0; i < m; i += len)
-        for (size_t j = 0; j < half; ++j) {
-          double* pr = re + i + j;
-          double* pi = im + i + j;
-          const double vr = pr[half] * wr[j] - pi[half] * wi[j], vi = pr[half] * wi[j] + pi[half] * wr[j];
-          const double ar = pr[0], ai = pi[0];
-          pr[0] = ar + vr;
-          pi[0] = ai + vi;
-          pr[half] = ar - vr;
-          pi[half] = ai - vi;
-        }
-    }
+  const size_t L = hn::Lanes(d);
+  const size_t n1 = static_cast<size_t>(order) + 1;
+  const size_t W = (n1 + L - 1) / L;
+  // Whole vectors at 64-byte boundaries: a store that splits a cache line is not forwarded
+  // to the next step's load of the same vector (measured: 3x slower).
+  const uintptr_t misalign = reinterpret_cast<uintptr_t>(scratch) % 64;
+  double* base = scratch + (misalign ? (64 - misalign) / sizeof(double) : 0);
+  double* b0 = base;
+  double* b1 = base + W * L;
+  double* b2 = base + 2 * W * L;
+  for (size_t i = 0; i < 3 * W * L; ++i) base[i] = 0;
+  HWY_ALIGN int64_t idx_down[HWY_MAX_BYTES / sizeof(double)];
+  HWY_ALIGN int64_t idx_up[HWY_MAX_BYTES / sizeof(double)];
+  for (size_t l = 0; l < L; ++l) {
+    idx_down[l] = static_cast<int64_t>(l + 1 < L ? l + 1 : l);
+    idx_up[l] = static_cast<int64_t>(l > 0 ? l - 1 : 0);
   }
+  const auto down = hn::SetTableIndices(d, idx_down);
+  const auto up = hn::SetTableIndices(d, idx_up);
+  const auto below_top = hn::FirstN(d, L - 1);
+  const auto lane0 = hn::FirstN(d, 1);
+  // b_1 sits at vector 1 lane 0 (W ≥ 2) or vector 0 lane 1 (W = 1).
+  const size_t at1 = W >= 2 ? L : 1;
+  for (int k = order; k >= 0; --k) {
+    const auto ak = hn::Set(d, 0.5 * r * alpha_tab[k]);
+    const auto bk = hn::Set(d, beta_tab[k]);
+    const double mirror = n1 >= 2 ? b1[at1] : 0.0;
+    const auto after_last = hn::IfThenElseZero(below_top, hn::TableLookupLanes(hn::LoadU(d, b1), down));
+    const auto before_first =
+        hn::IfThenElse(lane0, hn::Set(d, mirror), hn::TableLookupLanes(hn::LoadU(d, b1 + (W - 1) * L), up));
+    for (size_t v = 0; v < W; ++v) {
+      const auto left = v == 0 ? before_first : hn::LoadU(d, b1 + (v - 1) * L);
+      const auto right = v + 1 == W ? after_last : hn::LoadU(d, b1 + (v + 1) * L);
+      auto res = hn::MulAdd(ak, hn::Add(left, right), hn::Mul(bk, hn::LoadU(d, b2 + v * L)));
+      if (v == 0) res = hn::Add(res, hn::IfThenElseZero(lane0, hn::Set(d, c[k])));
+      hn::StoreU(res, d, b0 + v * L);
+    }
+    double* t = b2;
+    b2 = b1;
+    b1 = b0;
+    b0 = t;
+  }
+  for (size_t j = 0; j < n1; ++j) out[j] = b1[(j % W) * L + j / W];
 }
 
 }  // namespace haze::airlight::HWY_NAMESPACE
@@ -170,7 +187,7 @@ namespace haze::airlight {
 
 HWY_EXPORT(LegendreSeriesBatch);
 HWY_EXPORT(BlockPolynomials2);
-HWY_EXPORT(FftSplitStages);
+HWY_EXPORT(LegendreFourier);
 
 namespace {
 // The recurrence factors α_k = (2k+1)/(k+1), β_k = -(k+1)/(k+2), tabulated once up to
@@ -203,9 +220,19 @@ void block_polynomials_2(const double* wr, const double* wi, std::size_t B, std:
   HWY_DYNAMIC_DISPATCH(BlockPolynomials2)(wr, wi, B, J, a.real(), a.imag(), b.real(), b.imag(), q);
 }
 
-void fft_split(double* re, double* im, std::size_t m, const double* twiddle_re,
-               const double* twiddle_im) {
-  HWY_DYNAMIC_DISPATCH(FftSplitStages)(re, im, m, twiddle_re, twiddle_im);
+std::size_t legendre_fourier_scratch(int order) {
+  // 3 W·L ≤ 3 (order + L) with L ≤ 16 lanes of double, and up to 7 doubles to a 64-byte boundary.
+  return 3 * (static_cast<std::size_t>(order) + 1 + 16) + 8;
+}
+
+void legendre_fourier(const double* c, int order, double r, double* out, double* scratch) {
+  static const RecurrenceFactors table(kTabulated);
+  if (order <= kTabulated) {
+    HWY_DYNAMIC_DISPATCH(LegendreFourier)(c, order, r, out, scratch, table.alpha.data(), table.beta.data());
+  } else {
+    const RecurrenceFactors f(order);
+    HWY_DYNAMIC_DISPATCH(LegendreFourier)(c, order, r, out, scratch, f.alpha.data(), f.beta.data());
+  }
 }
 
 const char* simd_target_name() {

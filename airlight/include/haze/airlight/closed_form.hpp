@@ -52,8 +52,7 @@ class ClosedFormMethod final : public SegmentMethod {
   std::vector<std::complex<double>> m_light_trig;  // trig coefficients of D, k = 0..N_D
   std::vector<std::complex<double>> m_gamma;       // product, k = 0..N
   std::vector<std::complex<double>> m_moments;
-  std::vector<double> m_samples_x, m_samples_f;
-  std::vector<std::complex<double>> m_phase_roots, m_light_roots;  // DFT unit roots
+  std::vector<double> m_samples;  // trig_coefficients' scratch
   MomentWorkspace m_workspace;
   std::vector<double> m_gamma_re, m_gamma_im;  // γ_k split for the batched kernels
   std::vector<double> m_delta_re, m_delta_im;  // D's coefficients over k = -N_D..N_D
@@ -100,11 +99,11 @@ class ClosedFormRayBatch {
 };
 
 // Trigonometric coefficients c_0..c_n (c_{-k} = conj c_k) of the real trigonometric polynomial
-// F(θ) = f(α sin θ + β cos θ), f a CosinePolynomial of order n and α² + β² ≤ 1, from
-// 2n + 1 equispaced samples (exact up to rounding; |c_k| ≤ max|f|). The scratch vectors are
-// reused between calls; `roots` caches the unit roots of the last sample count.
+// F(θ) = f(α sin θ + β cos θ), f a CosinePolynomial of order n and α² + β² ≤ 1 (exact up to
+// rounding; |c_k| ≤ max|f|): Clenshaw's recurrence for f's Legendre series run on cosine-series
+// coefficients (legendre_fourier in simd.hpp), O(n²/2), then the rotation e^{-ikθ0}.
+// `scratch` is reused between calls.
 void trig_coefficients(const CosinePolynomial& f, double alpha, double beta,
-                       std::vector<std::complex<double>>& out, std::vector<double>& scratch_x,
-                       std::vector<double>& scratch_f, std::vector<std::complex<double>>& roots);
+                       std::vector<std::complex<double>>& out, std::vector<double>& scratch);
 
 }  // namespace haze::airlight

@@ -23,14 +23,12 @@ void legendre_series_batch(const double* c, int order, const double* x, double* 
 void block_polynomials_2(const double* wr, const double* wi, std::size_t B, std::size_t J,
                          std::complex<double> a, std::complex<double> b, double* q);
 
-// The butterflies of an in-place radix-2 FFT of size m (a power of two), a_k ← Σ_j a_j
-// e^{-2πi jk/m}, on split real and imaginary parts already in bit-reversed order. The
-// twiddles are concatenated by stage: for the stage of length len (half = len/2) entries
-// half-1 .. 2·half-2 hold e^{-2πi j/len}, j < half (m - 1 entries in all). Vectorised where a
-// stage's half-length fills a vector. (GCC contracts a·b - c·d into fused multiply-adds in
-// C++ by default, also in intrinsics, so on FMA targets the roundings differ from a baseline
-// build's.)
-void fft_split(double* re, double* im, std::size_t m, const double* twiddle_re,
-               const double* twiddle_im);
+// Fourier coefficients g_0..g_order of G(φ) = f(r cos φ), f = Σ_k c_k P_k (Legendre), two-sided:
+// G(φ) = Σ_{|j| ≤ order} g_j e^{ijφ}, g_{-j} = g_j (real). Clenshaw's recurrence for the Legendre
+// series run on the coefficient vectors of cosine series (multiplying by r cos φ shifts them),
+// O(order²/2) multiply-adds vectorised over j: exact algebra, rounding like Clenshaw's at each φ.
+// `scratch` holds legendre_fourier_scratch(order) doubles.
+std::size_t legendre_fourier_scratch(int order);
+void legendre_fourier(const double* c, int order, double r, double* out, double* scratch);
 
 }  // namespace haze::airlight
