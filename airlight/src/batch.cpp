@@ -598,8 +598,10 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
         // Stopping levels (moments.cpp olver_route_sum): a lane stops at the first level whose
         // boundary estimate holds for its ends; level 0 only for lanes with a finite far end.
         const M finite_b = hn::Ne(wb, zero);
-        M open[3] = {hn::And(olver, finite_b), olver, olver};
-        M level2 = hn::FirstN(d, 0);
+        M open[detail::kOlverLevels];
+        for (int l = 0; l < detail::kOlverLevels; ++l)
+          open[l] = l < detail::kOlverFirstInfiniteLevel ? hn::And(olver, finite_b) : olver;
+        M one_term = hn::FirstN(d, 0);
         C ser_a = CSet(d, 0, 0), ser_b = CSet(d, 0, 0);
         C cprev = CSet(d, 0, 0), y = CSet(d, 0, 0);
         std::size_t k = 1;
@@ -623,12 +625,12 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
           hn::StoreU(ak.im, d, row + 3 * lanes);
           if (k >= static_cast<std::size_t>(n)) {
             sens2 = hn::IfThenElse(pending, hn::Mul(sens2, CNorm(cprev)), sens2);
-            for (int l = 0; l < 3; ++l) {
+            for (int l = 0; l < detail::kOlverLevels; ++l) {
               const M cross = hn::And(pending, hn::And(open[l], hn::Lt(sens2, hn::Set(d, detail::kOlverLevelSensitivity2[l]))));
               if (hn::AllFalse(d, cross)) continue;
               open[l] = hn::AndNot(cross, open[l]);
               M done = cross;
-              if (l < 2) {
+              if (l + 1 < detail::kOlverLevels) {
                 const V kk = hn::Set(d, kd + 1);
                 C sa, sb;
                 const M ok_a = EndSeries(d, a, H, kk, cross, sa);
@@ -637,7 +639,7 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
                 ser_a = CSelect(done, sa, ser_a);
                 ser_b = CSelect(done, sb, ser_b);
               } else {
-                level2 = hn::Or(level2, cross);
+                one_term = hn::Or(one_term, cross);
               }
               k_stop = hn::IfThenElse(done, hn::Set(d, kd), k_stop);
               pending = hn::AndNot(done, pending);
@@ -727,7 +729,7 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
           const C p = CMul(CScale(CRecip(d, den), hn::Neg(wgt)), power(e.e));
           return CSelect(hn::Eq(wgt, zero), CSet(d, 0, 0), p);
         };
-        // Levels 0 and 1: (i/kk)(x_a^{kk} Σ_a - f_b x_b^{kk} Σ_b) (moments.cpp series_boundary).
+        // The series levels: (i/kk)(x_a^{kk} Σ_a - f_b x_b^{kk} Σ_b) (moments.cpp series_boundary).
         auto series = [&]() {
           const V kinv = hn::Div(one, kk);
           const C ta = CMul(power(a.e), ser_a);
@@ -735,9 +737,9 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
           const C diff = CSub(ta, tb);
           return C{hn::Neg(hn::Mul(diff.im, kinv)), hn::Mul(diff.re, kinv)};
         };
-        const C boundary = hn::AllFalse(d, level2)   ? series()
-                           : hn::AllTrue(d, level2) ? CSub(particular(wb, b), particular(wa, a))
-                                                    : CSelect(level2, CSub(particular(wb, b), particular(wa, a)), series());
+        const C boundary = hn::AllFalse(d, one_term)   ? series()
+                           : hn::AllTrue(d, one_term) ? CSub(particular(wb, b), particular(wa, a))
+                                                    : CSelect(one_term, CSub(particular(wb, b), particular(wa, a)), series());
         const C dsum{hn::Sub(hn::Mul(wb, pb.re), hn::Mul(wa, pa.re)), hn::Sub(hn::Mul(wb, pb.im), hn::Mul(wa, pa.im))};
         const C t = CMul(CScale(z_K, kk), boundary);
         const C os{hn::Sub(hn::Mul(dsum.re, hn::Set(d, -2.0)), t.re), hn::Sub(hn::Mul(dsum.im, hn::Set(d, -2.0)), t.im)};

@@ -57,10 +57,13 @@ inline constexpr double kEndSeriesTolerance = 1e-17, kEndSeriesDiverge = 1e-12;
 // C(m, j) for 0 ≤ j ≤ m < kEndSeriesTerms, exact in double (C(39, 19) < 2^53).
 double binomial(int m, int j);
 // Olver's stopping levels: the squared sensitivity |∂M_N/∂M_{K+1}|² below which the
-// elimination may stop at K, for level 0 (both ends finite, both series converged at K + 1),
-// level 1 (the series converged at K + 1, the far end possibly at infinity) and level 2 (any
-// ends, the one-term boundary estimate).
-inline constexpr double kOlverLevelSensitivity2[3] = {1e-4 * 1e-4, 1e-6 * 1e-6, 1e-12 * 1e-12};
+// elimination may stop at K, for levels 0 and 1 (both ends finite, both series converged at
+// K + 1), level 2 (the series converged at K + 1, the far end possibly at infinity) and the
+// last level (any ends, the one-term boundary estimate).
+inline constexpr int kOlverLevels = 4;
+inline constexpr int kOlverFirstInfiniteLevel = 2;  // the levels below need a finite far end
+inline constexpr double kOlverLevelSensitivity2[kOlverLevels] = {1e-2 * 1e-2, 1e-4 * 1e-4, 1e-6 * 1e-6,
+                                                                 1e-12 * 1e-12};
 // a·b + c rounded twice (the kernels' MulAddRounded; no fused multiply-add in either path).
 inline double mul_add_rounded(double a, double b, double c) { return a * b + c; }
 // Complex arithmetic written out, operation for operation as batch.cpp's CMul, CNorm and

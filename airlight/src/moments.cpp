@@ -14,12 +14,13 @@
 //                   which multiplies the growing homogeneous solution: the bounded M_k are the
 //                   unique solution. Gaussian elimination forward (Olver 1967) to a K chosen as
 //                   it goes, from an estimate of the boundary value M_{K+1} and the sensitivity
-//                   Π|c'_j| of M_N to it, in three levels (the first whose estimate holds):
-//                   level 0, a finite interval whose two ends' asymptotic series (end_series,
-//                   repeated integration by parts) converge at K + 1: sensitivity < 1e-4;
-//                   level 1, the same with the far end possibly at infinity: < 1e-6; level 2,
-//                   any ends, the one-term particular solution: < 1e-12. Levels 0-1 stop at
-//                   about a third of level 2's K at order 96 (~300 steps instead of ~1000 for
+//                   Π|c'_j| of M_N to it, in four levels (the first whose estimate holds):
+//                   levels 0 and 1, a finite interval whose two ends' asymptotic series
+//                   (end_series, repeated integration by parts) converge at K + 1: sensitivity
+//                   < 1e-2 and < 1e-4; level 2, the same with the far end possibly at
+//                   infinity: < 1e-6; level 3, any ends, the one-term particular solution:
+//                   < 1e-12. At order 96 the series levels stop at a fifth (finite intervals)
+//                   to a half (infinite ones) of level 3's K (~200 steps instead of ~1000 for
 //                   H ≈ 0.5). M_0 still comes from its closed form. trig_moment_sum (the scalar
 //                   ClosedFormMethod::evaluate) folds this solve into the segment's sum: T
 //                   depends on H only, so the elimination at an H solves the adjoint
@@ -211,6 +212,8 @@ double homogeneous_growth(double H, std::size_t n, double cap) {
 
 }  // namespace
 
+static_assert(detail::kOlverLevels == sizeof(OlverAdjoint::K) / sizeof(OlverAdjoint::K[0]));
+
 namespace detail {
 double binomial(int m, int j) {
   struct Table {
@@ -305,7 +308,7 @@ void eliminate(OlverAdjoint& e, int level, std::span<const cplx> gamma) {
     c_prev = (kd + 1) * inv_m;
     if (k >= n) {
       sensitivity2 *= norm2(c_prev);  // squared, to avoid a square root per step
-      for (int l = 0; l < 3; ++l)
+      for (int l = 0; l < detail::kOlverLevels; ++l)
         if (e.K[l] == 0 && (sensitivity2 < detail::kOlverLevelSensitivity2[l] || k >= k_limit)) e.K[l] = k;
     }
   }
@@ -414,7 +417,7 @@ void block_sums(std::size_t J, const std::vector<double>& wr, const std::vector<
 // |v| ≈ √(2k/H)) is common to both ends of a finite interval and cancels in M_k exactly; for
 // an interval to infinity it remains, of size ~e^{H v_a - 2√(kH)}, but it solves the
 // homogeneous recurrence as its minimal solution, so the elimination damps its neglect by the
-// square of the sensitivity (hence level 1's tighter threshold). Measured against the
+// square of the sensitivity (hence level 2's tighter threshold). Measured against the
 // old estimate below and the mpmath tables: tests/airlight/test_moments.cpp and test_segments.cpp.
 bool end_series(const End& end, double H, double kk, cplx& sum) {
   using detail::kEndSeriesTerms;
@@ -496,17 +499,18 @@ cplx adjoint_sum(const OlverAdjoint::Level& l, std::size_t K, const End& a, cons
 }
 
 // Olver's route for trig_moment_sum: the first level whose boundary estimate holds for these
-// ends (level 0 for a finite interval whose two series converge at its K + 1, level 1 where
-// the series converge there, level 2 otherwise), its elimination and adjoint from the cache.
+// ends (levels 0, 1 for a finite interval whose two series converge at that level's K + 1,
+// level 2 where the series converge there, level 3 otherwise), its elimination and adjoint
+// from the cache.
 cplx olver_route_sum(OlverAdjoint& e, std::span<const cplx> gamma, const End& a, const End& b, double wa, double wb,
                double fb, std::vector<double>& scratch) {
   const bool with_b = wb != 0;
-  for (int level = with_b ? 0 : 1;; ++level) {
+  for (int level = with_b ? 0 : detail::kOlverFirstInfiniteLevel;; ++level) {
     eliminate(e, level, gamma);
     const std::size_t K = e.K[level];
     const double kk = static_cast<double>(K + 1);
     cplx boundary;
-    if (level < 2) {
+    if (level + 1 < detail::kOlverLevels) {
       cplx sum_a, sum_b = 0;
       if (!end_series(a, e.H, kk, sum_a) || (with_b && !end_series(b, e.H, kk, sum_b))) continue;
       boundary = series_boundary(kk, K + 1, a, b, fb, with_b, sum_a, sum_b);
@@ -600,7 +604,8 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   std::size_t k = 1;
   constexpr std::size_t k_limit = 1 << 20;
   const bool with_b = wb != 0;
-  bool crossed[3] = {!with_b, false, false};
+  bool crossed[detail::kOlverLevels] = {};
+  for (int l = 0; l < detail::kOlverFirstInfiniteLevel; ++l) crossed[l] = !with_b;
   cplx next = 0;
   cplx c_prev = 0, d_prev = 0;
   for (;; ++k) {
@@ -621,11 +626,11 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     if (k < n) continue;
     sensitivity2 *= norm2(c_prev);
     bool stop = false;
-    for (int l = 0; l < 3 && !stop; ++l) {
+    for (int l = 0; l < detail::kOlverLevels && !stop; ++l) {
       if (crossed[l] || !(sensitivity2 < detail::kOlverLevelSensitivity2[l] || k >= k_limit)) continue;
       crossed[l] = true;
       const double kk = static_cast<double>(k + 1);
-      if (l == 2) {
+      if (l + 1 == detail::kOlverLevels) {
         next = particular_boundary(s.H, kk, k + 1, a, b, wa, wb);
         stop = true;
       } else {

@@ -225,14 +225,15 @@ TEST(Segments, ClosedFormCachedIntervalsMatchFreshAndReference) {
   }
 }
 
-// Olver's three stopping levels (moments.cpp: the ends' asymptotic series as the boundary
-// value with sensitivity 1e-4 for finite intervals and 1e-6 with a far end at infinity, the
-// one-term estimate with 1e-12 otherwise): every level must be taken somewhere in the two
+// Olver's four stopping levels (moments.cpp: the ends' asymptotic series as the boundary
+// value with sensitivity 1e-2 or 1e-4 for finite intervals and 1e-6 with a far end at
+// infinity, the one-term estimate with 1e-12 otherwise): every level must be taken somewhere in the two
 // tables, and each meets the tables' gates against mpmath on its own. The level an interval
 // took is read from a fresh workspace's cache (exactly one level solved per interval).
 TEST(Segments, ClosedFormOlverLevelsEachMeetTheGates) {
-  int count[3] = {0, 0, 0};
-  double worst[3] = {0, 0, 0};
+  constexpr int levels = 4;
+  int count[levels] = {0, 0, 0, 0};
+  double worst[levels] = {0, 0, 0, 0};
   for (const char* name : {"segments_high_order.jsonl", "segments.jsonl"}) {
     const auto table = load(name);
     ASSERT_GT(table.size(), 100u);
@@ -253,7 +254,7 @@ TEST(Segments, ClosedFormOlverLevelsEachMeetTheGates) {
       int level = -1;
       for (const auto& e : ws.per_h)
         if (e.valid)
-          for (int l = 2; l >= 0; --l)
+          for (int l = levels - 1; l >= 0; --l)
             if (e.level[l].solved) level = l;
       ASSERT_GE(level, 0) << s.id;
       const double L = s.sigma_s * s.intensity * std::exp(ends.log_prefactor) * sum;
@@ -263,7 +264,7 @@ TEST(Segments, ClosedFormOlverLevelsEachMeetTheGates) {
       worst[level] = std::max(worst[level], err);
     }
   }
-  for (int l = 0; l < 3; ++l) {
+  for (int l = 0; l < levels; ++l) {
     std::printf("  Olver level %d: %d segments, worst mixed error %.2e\n", l, count[l], worst[l]);
     EXPECT_GT(count[l], 0) << "level " << l << " is not exercised by the tables";
   }

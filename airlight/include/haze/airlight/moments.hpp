@@ -48,7 +48,7 @@ struct OlverAdjoint {
   std::size_t steps = 0;      // elimination steps done
   std::complex<double> c_prev, y_prev;  // c'_k and y_k at k = steps
   double sensitivity2 = 1;    // Π_{N ≤ j ≤ steps} |c'_j|²
-  std::size_t K[3] = {0, 0, 0};         // each level's stopping index, 0 until reached
+  std::size_t K[4] = {0, 0, 0, 0};      // each level's stopping index, 0 until reached
   std::vector<std::complex<double>> y, inv_m;  // y_k and 1/m_k, k = 1..steps
   struct Level {
     bool solved = false;
@@ -56,7 +56,7 @@ struct OlverAdjoint {
     std::size_t blocks = 0;               // z in blocks of kAdjointBlock, transposed (moments.cpp)
     std::vector<double> wr, wi;
   };
-  Level level[3];
+  Level level[4];
 };
 
 // Scratch space reused across calls (no allocation once grown).
