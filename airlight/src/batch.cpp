@@ -362,39 +362,48 @@ HWY_INLINE End EndAt(D d, V v) {
 
 // moments.cpp end_series lane by lane, on the lanes of `active`: returns the lanes whose series
 // converged, with their Σ_m i^m ε_m in sum (each lane stops at its own term, as the scalar).
-HWY_INLINE M EndSeries(D d, const End& e, V H, V kk, M active, C& sum) {
+HWY_INLINE M EndSeries(D d, const End& e, V H, V kk, double tolerance, M active, C& sum) {
   using detail::kEndSeriesTerms;
+  using detail::kInverseInteger;
   const V one = hn::Set(d, 1.0), zero = hn::Zero(d);
-  const V tol = hn::Set(d, detail::kEndSeriesTolerance), diverge = hn::Set(d, detail::kEndSeriesDiverge);
+  const V tol = hn::Set(d, tolerance), diverge = hn::Set(d, detail::kEndSeriesDiverge);
   const V q = e.one_minus_sin;
   M act = hn::And(active, hn::Gt(q, zero));
   const V kinv = hn::Div(one, kk), hk = hn::Mul(H, kinv), iq = hn::Div(one, hn::IfThenElse(act, q, one));
+  act = hn::And(act, hn::Le(hn::Mul(hk, iq), hn::Set(d, detail::kEndSeriesFirstTermLimit)));
   const V qd[4] = {hn::Neg(e.e.im), hn::Neg(e.e.re), e.e.im, e.e.re};
-  V eps[kEndSeriesTerms];
-  eps[0] = one;
+  V Q[kEndSeriesTerms], t[kEndSeriesTerms], u[kEndSeriesTerms];
+  t[0] = one;
+  u[0] = zero;
+  V r = one;
+  double fact = 1;
   V re = one, im = zero, prev = one;
   M ok = hn::FirstN(d, 0);
   for (int m = 0; m + 1 < kEndSeriesTerms && !hn::AllFalse(d, act); ++m) {
-    V acc = hn::Neg(hn::Mul(hk, eps[m]));
-    V kp = one;
-    for (int j = 1; j <= m; ++j) {
-      kp = hn::Mul(kp, kinv);
-      acc = hn::Sub(acc, hn::Mul(hn::Mul(hn::Mul(hn::Set(d, detail::binomial(m, j)), qd[j & 3]), eps[m + 1 - j]), kp));
+    if (m >= 1) {
+      r = hn::Mul(hn::Mul(r, kinv), hn::Set(d, kInverseInteger[m]));
+      Q[m] = hn::Mul(qd[m & 3], r);
     }
-    const V t = hn::Mul(acc, iq);
-    eps[m + 1] = t;
-    switch ((m + 1) & 3) {  // i^{m+1} t
-      case 0: re = hn::IfThenElse(act, hn::Add(re, t), re); break;
-      case 1: im = hn::IfThenElse(act, hn::Add(im, t), im); break;
-      case 2: re = hn::IfThenElse(act, hn::Sub(re, t), re); break;
-      default: im = hn::IfThenElse(act, hn::Sub(im, t), im); break;
+    V acc = zero;
+    for (int j = m; j >= 1; --j) acc = hn::Add(acc, hn::Mul(Q[j], u[m + 1 - j]));
+    acc = hn::Add(acc, hn::Mul(hk, t[m]));
+    const V tn = hn::Neg(hn::Mul(hn::Mul(acc, iq), hn::Set(d, kInverseInteger[m + 1])));
+    t[m + 1] = tn;
+    u[m + 1] = hn::Mul(hn::Set(d, static_cast<double>(m + 1)), tn);
+    fact = fact * static_cast<double>(m + 1);
+    const V ev = hn::Mul(hn::Set(d, fact), tn);
+    switch ((m + 1) & 3) {  // i^{m+1} ε_{m+1}
+      case 0: re = hn::IfThenElse(act, hn::Add(re, ev), re); break;
+      case 1: im = hn::IfThenElse(act, hn::Add(im, ev), im); break;
+      case 2: re = hn::IfThenElse(act, hn::Sub(re, ev), re); break;
+      default: im = hn::IfThenElse(act, hn::Sub(im, ev), im); break;
     }
-    const V at = hn::Abs(t);
-    const M conv = hn::And(act, hn::And(hn::Lt(at, tol), hn::Lt(prev, tol)));
+    const V ae = hn::Abs(ev);
+    const M conv = hn::And(act, hn::And(hn::Lt(ae, tol), hn::Lt(prev, tol)));
     ok = hn::Or(ok, conv);
-    const M fail = m + 1 > 4 ? hn::And(act, hn::And(hn::Gt(at, prev), hn::Gt(at, diverge))) : hn::FirstN(d, 0);
+    const M fail = m + 1 > 4 ? hn::And(act, hn::And(hn::Gt(ae, prev), hn::Gt(ae, diverge))) : hn::FirstN(d, 0);
     act = hn::AndNot(hn::Or(conv, fail), act);
-    prev = at;
+    prev = ae;
   }
   sum = {re, im};
   return ok;
@@ -633,9 +642,12 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
               if (l + 1 < detail::kOlverLevels) {
                 const V kk = hn::Set(d, kd + 1);
                 C sa, sb;
-                const M ok_a = EndSeries(d, a, H, kk, cross, sa);
-                const M ok_b = EndSeries(d, b, H, kk, hn::And(cross, finite_b), sb);
-                done = hn::And(ok_a, hn::Or(ok_b, hn::Not(finite_b)));
+                // The far end first (as moments.cpp): a only where b converged or is at infinity.
+                const double tol = detail::kOlverLevelSeriesTolerance[l];
+                const M ok_b = EndSeries(d, b, H, kk, tol, hn::And(cross, finite_b), sb);
+                const M b_fine = hn::And(cross, hn::Or(ok_b, hn::Not(finite_b)));
+                const M ok_a = EndSeries(d, a, H, kk, tol, b_fine, sa);
+                done = hn::And(ok_a, b_fine);
                 ser_a = CSelect(done, sa, ser_a);
                 ser_b = CSelect(done, sb, ser_b);
               } else {

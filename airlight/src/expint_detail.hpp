@@ -50,12 +50,20 @@ inline double lane_atan2_first_quadrant(double y, double x) {
 inline constexpr std::size_t kAdjointBlock = 16;  // a power of two (X = x^B by squaring)
 // Olver's boundary value from the asymptotic series of each end (moments.cpp end_series; the
 // batched kernels evaluate the same series lane by lane): at most kEndSeriesTerms terms; the
-// series has converged when two consecutive terms are below kEndSeriesTolerance of the first
-// and has failed when, past the fourth, a term above kEndSeriesDiverge grows.
+// series has converged when two consecutive terms are below the level's tolerance
+// (kOlverLevelSeriesTolerance) of the first and has failed when, past the fourth, a term above
+// kEndSeriesDiverge grows.
 inline constexpr int kEndSeriesTerms = 40;
-inline constexpr double kEndSeriesTolerance = 1e-17, kEndSeriesDiverge = 1e-12;
-// C(m, j) for 0 ≤ j ≤ m < kEndSeriesTerms, exact in double (C(39, 19) < 2^53).
-double binomial(int m, int j);
+inline constexpr double kEndSeriesDiverge = 1e-12;
+// 1/j for 1 ≤ j ≤ kEndSeriesTerms (index 0 unused), rounded once.
+inline constexpr double kInverseInteger[kEndSeriesTerms + 1] = {
+    0,        1.0 / 1,  1.0 / 2,  1.0 / 3,  1.0 / 4,  1.0 / 5,  1.0 / 6,  1.0 / 7,  1.0 / 8,  1.0 / 9,  1.0 / 10,
+    1.0 / 11, 1.0 / 12, 1.0 / 13, 1.0 / 14, 1.0 / 15, 1.0 / 16, 1.0 / 17, 1.0 / 18, 1.0 / 19, 1.0 / 20,
+    1.0 / 21, 1.0 / 22, 1.0 / 23, 1.0 / 24, 1.0 / 25, 1.0 / 26, 1.0 / 27, 1.0 / 28, 1.0 / 29, 1.0 / 30,
+    1.0 / 31, 1.0 / 32, 1.0 / 33, 1.0 / 34, 1.0 / 35, 1.0 / 36, 1.0 / 37, 1.0 / 38, 1.0 / 39, 1.0 / 40};
+// An end's series is not tried where its first term |ε_1| = H/(k (1 - sin θ)) exceeds this (the
+// terms would need more than kEndSeriesTerms steps to fall by 1e-17).
+inline constexpr double kEndSeriesFirstTermLimit = 0.5;
 // Olver's stopping levels: the squared sensitivity |∂M_N/∂M_{K+1}|² below which the
 // elimination may stop at K, for levels 0 and 1 (both ends finite, both series converged at
 // K + 1), level 2 (the series converged at K + 1, the far end possibly at infinity) and the
@@ -64,6 +72,9 @@ inline constexpr int kOlverLevels = 4;
 inline constexpr int kOlverFirstInfiniteLevel = 2;  // the levels below need a finite far end
 inline constexpr double kOlverLevelSensitivity2[kOlverLevels] = {1e-2 * 1e-2, 1e-4 * 1e-4, 1e-6 * 1e-6,
                                                                  1e-12 * 1e-12};
+// The series levels' tolerance: the boundary value's error reaches M_N multiplied by the
+// sensitivity, so 1e-17 / sensitivity leaves every moment within 1e-17 of M_{K+1} ≤ M_0.
+inline constexpr double kOlverLevelSeriesTolerance[kOlverLevels - 1] = {1e-15, 1e-13, 1e-11};
 // a·b + c rounded twice (the kernels' MulAddRounded; no fused multiply-add in either path).
 inline double mul_add_rounded(double a, double b, double c) { return a * b + c; }
 // Complex arithmetic written out, operation for operation as batch.cpp's CMul, CNorm and

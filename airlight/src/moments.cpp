@@ -214,21 +214,6 @@ double homogeneous_growth(double H, std::size_t n, double cap) {
 
 static_assert(detail::kOlverLevels == sizeof(OlverAdjoint::K) / sizeof(OlverAdjoint::K[0]));
 
-namespace detail {
-double binomial(int m, int j) {
-  struct Table {
-    double c[kEndSeriesTerms][kEndSeriesTerms] = {};
-    Table() {
-      for (int i = 0; i < kEndSeriesTerms; ++i) {
-        c[i][0] = 1;
-        for (int r = 1; r <= i; ++r) c[i][r] = c[i - 1][r - 1] + (r < i ? c[i - 1][r] : 0.0);
-      }
-    }
-  };
-  static const Table table;
-  return table.c[m][j];
-}
-}  // namespace detail
 
 SegmentEnds segment_ends(const RayLightGeometry& g, double sigma_t, double t0, double t1) {
   SegmentEnds s;
@@ -405,13 +390,15 @@ void block_sums(std::size_t J, const std::vector<double>& wr, const std::vector<
 // interval's moment is M_k = T_k(θa) - f_b T_k(θb), T_k(θe) = ∫_{θe}^{π/2} G(θ) e^{ikθ} dθ with
 // G = f/f(θe), and repeated integration by parts (G and its derivatives vanish at π/2) gives
 //   T_k(θe) ~ -e^{ikθe} Σ_{m≥0} (-1)^m G^{(m)}(θe) / (ik)^{m+1} = e^{ikθe} (i/k) Σ_m i^m ε_m,
-// ε_m = G^{(m)}(θe)/k^m. G solves (1 - sin θ) G' = -H G, so with q = 1 - sin θ (q^{(j)} cycling
-// through -cos θ, sin θ, cos θ, -sin θ), Leibniz's rule gives the ε_m without any derivative
-// formula: ε_0 = 1,
-//   q ε_{m+1} = -(H/k) ε_m - Σ_{j=1}^{m} C(m, j) q^{(j)} ε_{m+1-j} / k^j.
+// ε_m = G^{(m)}(θe)/k^m. G solves (1 - sin θ) G' = -H G, so with the Taylor coefficients q_j of
+// q(θe + δ) = 1 - sin(θe + δ) (j! q_j cycling through -cos θe, sin θe, cos θe, -sin θe from
+// j = 1; q_0 = 1 - sin θe) and t_m = G^{(m)}/(m! k^m), the equation's δ^m coefficient gives
+//   t_{m+1} = -[(H/k) t_m + Σ_{j=1}^{m} (q_j/k^j) (m + 1 - j) t_{m+1-j}] / ((m + 1) q_0),
+// t_0 = 1, ε_m = m! t_m: one multiply-add per (m, j), no derivative formulas.
 // The terms fall like max(H/(kq), 1/(k·(π/2 - θe)))^m while that is small, so the series is
-// summed until two consecutive terms are below 1e-17 of the first (converged) or stopped when
-// a term grows (failed: the end is too close to π/2 for this k; see moments_impl for what then).
+// summed until two consecutive terms are below `tol` of the first (converged) or stopped when
+// a term grows or the first is above 1/2 (failed: the end is too close to π/2 for this k; see
+// moments_impl for what then).
 // Why the expansion can be used although the moments also contain a part that it misses: the
 // part of T_k that no integration by parts sees (a saddle point of e^{-Hv} e^{ikθ(v)} at
 // |v| ≈ √(2k/H)) is common to both ends of a finite interval and cancels in M_k exactly; for
@@ -419,37 +406,52 @@ void block_sums(std::size_t J, const std::vector<double>& wr, const std::vector<
 // homogeneous recurrence as its minimal solution, so the elimination damps its neglect by the
 // square of the sensitivity (hence level 2's tighter threshold). Measured against the
 // old estimate below and the mpmath tables: tests/airlight/test_moments.cpp and test_segments.cpp.
-bool end_series(const End& end, double H, double kk, cplx& sum) {
+// (GCC's vectoriser pairs the products' loads across u_m, stored by the previous term, and a
+// 16-byte load over a just-stored 8-byte value is not forwarded: measured 2x slower.)
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-vectorize")))
+#endif
+bool end_series(const End& end, double H, double kk, double tol, cplx& sum) {
   using detail::kEndSeriesTerms;
+  using detail::kInverseInteger;
   const double sn = end.e.imag(), cs = end.e.real(), q = end.one_minus_sin;
   if (!(q > 0)) return false;
   const double kinv = 1.0 / kk, hk = H * kinv, iq = 1.0 / q;
-  const double qd[4] = {-sn, -cs, sn, cs};  // q^{(j)} for j mod 4 = 0, 1, 2, 3
-  double eps[kEndSeriesTerms];
-  eps[0] = 1;
+  if (!(hk * iq <= detail::kEndSeriesFirstTermLimit)) return false;
+  const double qd[4] = {-sn, -cs, sn, cs};  // j! q_j for j mod 4 = 0, 1, 2, 3 (j ≥ 1)
+  double Q[kEndSeriesTerms], t[kEndSeriesTerms], u[kEndSeriesTerms];  // q_j/k^j, t_m, m t_m
+  t[0] = 1;
+  u[0] = 0;
+  double r = 1, fact = 1;  // k^{-j}/j!, (m + 1)!
   double re = 1, im = 0, prev = 1;
   for (int m = 0; m + 1 < kEndSeriesTerms; ++m) {
-    double acc = -(hk * eps[m]);
-    double kp = 1;
-    for (int j = 1; j <= m; ++j) {
-      kp = kp * kinv;
-      acc = acc - ((detail::binomial(m, j) * qd[j & 3]) * eps[m + 1 - j]) * kp;
+    if (m >= 1) {
+      r = (r * kinv) * kInverseInteger[m];
+      Q[m] = qd[m & 3] * r;
     }
-    const double t = acc * iq;
-    eps[m + 1] = t;
-    switch ((m + 1) & 3) {  // i^{m+1} t
-      case 0: re = re + t; break;
-      case 1: im = im + t; break;
-      case 2: re = re - t; break;
-      default: im = im - t; break;
+    // The oldest terms first and the newest (u_m, t_m) last: the sum's chain of additions then
+    // runs while the previous term is still being formed.
+    double acc = 0;
+    for (int j = m; j >= 1; --j) acc = acc + Q[j] * u[m + 1 - j];
+    acc = acc + hk * t[m];
+    const double tn = -((acc * iq) * kInverseInteger[m + 1]);
+    t[m + 1] = tn;
+    u[m + 1] = static_cast<double>(m + 1) * tn;
+    fact = fact * static_cast<double>(m + 1);
+    const double e = fact * tn;  // ε_{m+1}
+    switch ((m + 1) & 3) {  // i^{m+1} ε_{m+1}
+      case 0: re = re + e; break;
+      case 1: im = im + e; break;
+      case 2: re = re - e; break;
+      default: im = im - e; break;
     }
-    const double at = std::abs(t);
-    if (at < detail::kEndSeriesTolerance && prev < detail::kEndSeriesTolerance) {
+    const double ae = std::abs(e);
+    if (ae < tol && prev < tol) {
       sum = {re, im};
       return true;
     }
-    if (m + 1 > 4 && at > prev && at > detail::kEndSeriesDiverge) return false;
-    prev = at;
+    if (m + 1 > 4 && ae > prev && ae > detail::kEndSeriesDiverge) return false;
+    prev = ae;
   }
   return false;
 }
@@ -512,7 +514,9 @@ cplx olver_route_sum(OlverAdjoint& e, std::span<const cplx> gamma, const End& a,
     cplx boundary;
     if (level + 1 < detail::kOlverLevels) {
       cplx sum_a, sum_b = 0;
-      if (!end_series(a, e.H, kk, sum_a) || (with_b && !end_series(b, e.H, kk, sum_b))) continue;
+      // The far end first: nearer π/2, its series fails more often.
+      const double tol = detail::kOlverLevelSeriesTolerance[level];
+      if ((with_b && !end_series(b, e.H, kk, tol, sum_b)) || !end_series(a, e.H, kk, tol, sum_a)) continue;
       boundary = series_boundary(kk, K + 1, a, b, fb, with_b, sum_a, sum_b);
     } else {
       boundary = particular_boundary(e.H, kk, K + 1, a, b, wa, wb);
@@ -635,7 +639,8 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
         stop = true;
       } else {
         cplx sum_a, sum_b = 0;
-        if (end_series(a, s.H, kk, sum_a) && (!with_b || end_series(b, s.H, kk, sum_b))) {
+        const double tol = detail::kOlverLevelSeriesTolerance[l];
+        if ((!with_b || end_series(b, s.H, kk, tol, sum_b)) && end_series(a, s.H, kk, tol, sum_a)) {
           next = series_boundary(kk, k + 1, a, b, fb, with_b, sum_a, sum_b);
           stop = true;
         }

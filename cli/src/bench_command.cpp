@@ -280,7 +280,7 @@ int run_bench_order(double seconds, const std::string& csv_path, bool with_paper
   std::vector<std::string> methods{"closed-form"};
   if (with_paper) methods.push_back("paper");
   for (const auto& name : methods) {
-    for (int order : {2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128}) {
+    for (int order : {2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 100, 128}) {
       if (name == "paper" && order > 24) break;  // O(N^4) and useless there (see the study)
       std::vector<double> b(order - 1);
       for (int n = 0; n < order - 1; ++n) b[n] = (2 * n + 1) * std::pow(0.9, n) / (order - 1);
