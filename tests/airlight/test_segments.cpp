@@ -138,17 +138,21 @@ TEST(Segments, ClosedFormMeetsGatesOnStressTable) {
 TEST(Segments, ClosedFormHighOrder) {
   const auto table = load("segments_high_order.jsonl");
   ASSERT_GE(table.size(), 150u) << "high-order reference table missing or truncated";
-  const Stats st = run(table, "closed-form", [](const Segment& s, double L, double err) {
+  std::map<std::string, double> worst_by_kind;  // by the id's category (spot64, phase64, ...)
+  const Stats st = run(table, "closed-form", [&](const Segment& s, double L, double err) {
     ASSERT_TRUE(std::isfinite(L)) << s.id;
     if (s.phase.min_value() >= 0 && s.distribution.min_value() >= 0) {
       EXPECT_GE(L, -1e-12 * s.bound) << s.id;
     }
     EXPECT_LE(err, 1e-9) << s.id << " order " << s.order << " L " << L << " ref " << s.ref;
+    double& w = worst_by_kind[s.id.substr(0, s.id.rfind('-'))];
+    w = std::max(w, err);
   });
   double worst = 0;
   for (const auto& [order, w] : st.worst_by_order) worst = std::max(worst, w);
   std::printf("  closed-form, orders 32..163: worst mixed error %.2e over %zu segments\n", worst,
               table.size());
+  for (const auto& [kind, w] : worst_by_kind) std::printf("    %-24s worst mixed error %.2e\n", kind.c_str(), w);
 }
 
 // The per-H cache of ClosedFormMethod::evaluate (trig_moment_sum: Olver's adjoint solution

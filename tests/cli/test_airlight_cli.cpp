@@ -128,6 +128,7 @@ TEST(AirlightCli, PiecewiseDistributionsMatchReference) {
     const bool ill_conditioned = refs[i]["id"].get<std::string>().find("1e-08") != std::string::npos;
     EXPECT_LE(err, ill_conditioned ? 1e-10 : 1e-12) << refs[i]["id"] << ": L " << L << " ref " << ref;
     EXPECT_GE(L, -1e-12 * B) << refs[i]["id"];
+    std::printf("  %-40s mixed error %.2e\n", refs[i]["id"].get<std::string>().c_str(), err);
   }
 }
 
