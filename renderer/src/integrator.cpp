@@ -23,8 +23,6 @@ using shadows::Ray;
 
 namespace {
 
-constexpr double inf = std::numeric_limits<double>::infinity();
-
 // A radiance as a pixel value: beyond the float range (the eye at a light, where the integral
 // diverges and airlight returns a large finite value) it saturates at the largest float.
 float to_pixel(double v) {
