@@ -76,15 +76,32 @@ void trig_coefficients(const CosinePolynomial& f, double alpha, double beta, std
     legendre_fourier(c, n, r, g, g + slots);
   }
   out[0] = g[0];
-  // e^{-ikθ0} by a long double chain (one rounding per power, no drift over k).
+  // e^{-ikθ0} = w^{16q} w^s (k = 16q + s): both factors from long double chains (one rounding
+  // each, no drift over k; 16 + n/16 long double steps instead of n), their product in double
+  // (a few ulps in all).
+  constexpr int S = 16;
   const long double wr = r > 0 ? beta / static_cast<long double>(r) : 1.0L;
   const long double wi = r > 0 ? -alpha / static_cast<long double>(r) : 0.0L;
+  double lo_r[S], lo_i[S];
   long double pr = 1, pi = 0;
-  for (int k = 1; k <= n; ++k) {
+  for (int s = 0; s < S; ++s) {
+    lo_r[s] = static_cast<double>(pr);
+    lo_i[s] = static_cast<double>(pi);
     const long double tr = pr * wr - pi * wi;
     pi = pr * wi + pi * wr;
     pr = tr;
-    out[k] = cplx(static_cast<double>(pr) * g[k], static_cast<double>(pi) * g[k]);
+  }
+  const long double hr = pr, hi = pi;  // w^S
+  long double ar = 1, ai = 0;           // w^{Sq}
+  for (int k0 = 0; k0 <= n; k0 += S) {
+    const double br = static_cast<double>(ar), bi = static_cast<double>(ai);
+    for (int s = k0 == 0 ? 1 : 0; s < S && k0 + s <= n; ++s) {
+      const int k = k0 + s;
+      out[k] = cplx((br * lo_r[s] - bi * lo_i[s]) * g[k], (br * lo_i[s] + bi * lo_r[s]) * g[k]);
+    }
+    const long double tr = ar * hr - ai * hi;
+    ai = ar * hi + ai * hr;
+    ar = tr;
   }
 }
 

@@ -155,22 +155,32 @@ void LegendreFourier(const double* HWY_RESTRICT c, int order, double r, double* 
   const auto up = hn::SetTableIndices(d, idx_up);
   const auto below_top = hn::FirstN(d, L - 1);
   const auto lane0 = hn::FirstN(d, 1);
-  // b_1 sits at vector 1 lane 0 (W ≥ 2) or vector 0 lane 1 (W = 1).
-  const size_t at1 = W >= 2 ? L : 1;
+  // The first and last vectors of B_{k+1} and its b_1 (vector 1 lane 0, or vector 0 lane 1 when
+  // W = 1) are carried in registers, and each step forms its first and last vectors before the
+  // others: the next step's wrap-around neighbours then do not wait for the whole step.
+  auto first = hn::Zero(d), last = hn::Zero(d);
+  double mirror = 0;
   for (int k = order; k >= 0; --k) {
     const auto ak = hn::Set(d, 0.5 * r * alpha_tab[k]);
     const auto bk = hn::Set(d, beta_tab[k]);
-    const double mirror = n1 >= 2 ? b1[at1] : 0.0;
-    const auto after_last = hn::IfThenElseZero(below_top, hn::TableLookupLanes(hn::LoadU(d, b1), down));
-    const auto before_first =
-        hn::IfThenElse(lane0, hn::Set(d, mirror), hn::TableLookupLanes(hn::LoadU(d, b1 + (W - 1) * L), up));
-    for (size_t v = 0; v < W; ++v) {
-      const auto left = v == 0 ? before_first : hn::LoadU(d, b1 + (v - 1) * L);
-      const auto right = v + 1 == W ? after_last : hn::LoadU(d, b1 + (v + 1) * L);
-      auto res = hn::MulAdd(ak, hn::Add(left, right), hn::Mul(bk, hn::LoadU(d, b2 + v * L)));
-      if (v == 0) res = hn::Add(res, hn::IfThenElseZero(lane0, hn::Set(d, c[k])));
-      hn::StoreU(res, d, b0 + v * L);
+    const auto after_last = hn::IfThenElseZero(below_top, hn::TableLookupLanes(first, down));
+    const auto before_first = hn::IfThenElse(lane0, hn::Set(d, mirror), hn::TableLookupLanes(last, up));
+    auto r0 = hn::MulAdd(ak, hn::Add(before_first, W >= 2 ? hn::LoadU(d, b1 + L) : after_last),
+                         hn::Mul(bk, hn::LoadU(d, b2)));
+    r0 = hn::Add(r0, hn::IfThenElseZero(lane0, hn::Set(d, c[k])));
+    hn::StoreU(r0, d, b0);
+    auto rl = r0;
+    if (W >= 2) {
+      rl = hn::MulAdd(ak, hn::Add(hn::LoadU(d, b1 + (W - 2) * L), after_last), hn::Mul(bk, hn::LoadU(d, b2 + (W - 1) * L)));
+      hn::StoreU(rl, d, b0 + (W - 1) * L);
     }
+    for (size_t v = 1; v + 1 < W; ++v) {
+      const auto left = hn::LoadU(d, b1 + (v - 1) * L), right = hn::LoadU(d, b1 + (v + 1) * L);
+      hn::StoreU(hn::MulAdd(ak, hn::Add(left, right), hn::Mul(bk, hn::LoadU(d, b2 + v * L))), d, b0 + v * L);
+    }
+    first = r0;
+    last = rl;
+    mirror = n1 < 2 ? 0.0 : W == 1 ? hn::ExtractLane(r0, 1) : W == 2 ? hn::GetLane(rl) : b0[L];
     double* t = b2;
     b2 = b1;
     b1 = b0;
