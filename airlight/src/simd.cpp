@@ -212,17 +212,24 @@ struct RecurrenceFactors {
     }
   }
 };
+// Calls f(α, β) with the factors up to `order`: the shared table, or a scratch one above it.
+template <class F>
+void with_recurrence_factors(int order, F&& f) {
+  static const RecurrenceFactors table(kTabulated);
+  if (order <= kTabulated) {
+    f(table.alpha.data(), table.beta.data());
+  } else {
+    const RecurrenceFactors local(order);
+    f(local.alpha.data(), local.beta.data());
+  }
+}
 }  // namespace
 
 void legendre_series_batch(const double* c, int order, const double* x, double* out,
                            std::size_t count) {
-  static const RecurrenceFactors table(kTabulated);
-  if (order <= kTabulated) {
-    HWY_DYNAMIC_DISPATCH(LegendreSeriesBatch)(c, order, x, out, count, table.alpha.data(), table.beta.data());
-  } else {
-    const RecurrenceFactors f(order);
-    HWY_DYNAMIC_DISPATCH(LegendreSeriesBatch)(c, order, x, out, count, f.alpha.data(), f.beta.data());
-  }
+  with_recurrence_factors(order, [&](const double* alpha, const double* beta) {
+    HWY_DYNAMIC_DISPATCH(LegendreSeriesBatch)(c, order, x, out, count, alpha, beta);
+  });
 }
 
 void block_polynomials_2(const double* wr, const double* wi, std::size_t B, std::size_t J,
@@ -236,13 +243,9 @@ std::size_t legendre_fourier_scratch(int order) {
 }
 
 void legendre_fourier(const double* c, int order, double r, double* out, double* scratch) {
-  static const RecurrenceFactors table(kTabulated);
-  if (order <= kTabulated) {
-    HWY_DYNAMIC_DISPATCH(LegendreFourier)(c, order, r, out, scratch, table.alpha.data(), table.beta.data());
-  } else {
-    const RecurrenceFactors f(order);
-    HWY_DYNAMIC_DISPATCH(LegendreFourier)(c, order, r, out, scratch, f.alpha.data(), f.beta.data());
-  }
+  with_recurrence_factors(order, [&](const double* alpha, const double* beta) {
+    HWY_DYNAMIC_DISPATCH(LegendreFourier)(c, order, r, out, scratch, alpha, beta);
+  });
 }
 
 const char* simd_target_name() {
