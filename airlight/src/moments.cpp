@@ -335,8 +335,8 @@ const OlverAdjoint::Level& solve_level(OlverAdjoint& e, int level) {
   return l;
 }
 
-// x^p by binary powering (the boundary estimate enters multiplied by the sensitivity ~1e-12),
-// each step written out as the batched kernels do it.
+// x^p by binary powering (a few ulps times log2 p: the boundary estimate enters the moments
+// multiplied by the sensitivity, ≤ 1e-2), each step written out as the batched kernels do it.
 inline cplx power_double(cplx x, std::size_t p) {
   double rr = 1, ri = 0, yr = x.real(), yi = x.imag();
   while (p) {
