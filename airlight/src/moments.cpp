@@ -214,7 +214,6 @@ double homogeneous_growth(double H, std::size_t n, double cap) {
 
 static_assert(detail::kOlverLevels == sizeof(OlverAdjoint::K) / sizeof(OlverAdjoint::K[0]));
 
-
 SegmentEnds segment_ends(const RayLightGeometry& g, double sigma_t, double t0, double t1) {
   SegmentEnds s;
   const double h = g.h;
