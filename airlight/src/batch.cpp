@@ -19,7 +19,7 @@
 //              the short-interval Gauss-Legendre rule, the forward recurrence or Olver's
 //              boundary-value solve, each run over the vector with per-lane masks: Olver's
 //              elimination goes on until the last lane has reached its own stopping index K
-//              (the first of moments.cpp's three levels whose boundary estimate holds for the
+//              (the first of moments.cpp's four levels whose boundary estimate holds for the
 //              lane's ends, the ends' asymptotic series evaluated lane-wise as end_series does),
 //              and the adjoint's back substitution and blocked sums start each lane there.
 //              The sums Σ γ_k M_k are accumulated in the scalar order.
@@ -664,7 +664,7 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
           }
         }
         // L^T z = y from each lane's K down: z_j = (y_j + j z_{j+1}) / m_j, z_{K+1} = 0, as
-        // z_j = a_j + b_j z_{j+1} (moments.cpp finish_adjoint); z into a's place.
+        // z_j = a_j + b_j z_{j+1} (moments.cpp solve_level); z into a's place.
         const std::size_t B = detail::kAdjointBlock;
         constexpr std::size_t G = 4;  // blocks per pass of the blocked sums (independent chains)
         const std::size_t J = (k + B * G - 1) / (B * G) * G;
@@ -736,22 +736,24 @@ void SegmentChunk(const Work& w, const double* sig_p, const double* t0_p, const 
           }
           return r;
         };
-        auto particular = [&](V wgt, const End& e) {
+        // e^{i(K+1)θ} at both ends, once for whichever estimate each lane takes.
+        const C pow_a = power(a.e), pow_b = power(b.e);
+        auto particular = [&](V wgt, const End& e, C pow_e) {
           const C den{hn::Add(H, e.e.re), hn::Neg(hn::Mul(kk, e.one_minus_sin))};
-          const C p = CMul(CScale(CRecip(d, den), hn::Neg(wgt)), power(e.e));
+          const C p = CMul(CScale(CRecip(d, den), hn::Neg(wgt)), pow_e);
           return CSelect(hn::Eq(wgt, zero), CSet(d, 0, 0), p);
         };
         // The series levels: (i/kk)(x_a^{kk} Σ_a - f_b x_b^{kk} Σ_b) (moments.cpp series_boundary).
         auto series = [&]() {
           const V kinv = hn::Div(one, kk);
-          const C ta = CMul(power(a.e), ser_a);
-          const C tb = CSelect(finite_b, CScale(CMul(power(b.e), ser_b), fb), CSet(d, 0, 0));
+          const C ta = CMul(pow_a, ser_a);
+          const C tb = CSelect(finite_b, CScale(CMul(pow_b, ser_b), fb), CSet(d, 0, 0));
           const C diff = CSub(ta, tb);
           return C{hn::Neg(hn::Mul(diff.im, kinv)), hn::Mul(diff.re, kinv)};
         };
         const C boundary = hn::AllFalse(d, one_term)   ? series()
-                           : hn::AllTrue(d, one_term) ? CSub(particular(wb, b), particular(wa, a))
-                                                    : CSelect(one_term, CSub(particular(wb, b), particular(wa, a)), series());
+                           : hn::AllTrue(d, one_term) ? CSub(particular(wb, b, pow_b), particular(wa, a, pow_a))
+                                                    : CSelect(one_term, CSub(particular(wb, b, pow_b), particular(wa, a, pow_a)), series());
         const C dsum{hn::Sub(hn::Mul(wb, pb.re), hn::Mul(wa, pa.re)), hn::Sub(hn::Mul(wb, pb.im), hn::Mul(wa, pa.im))};
         const C t = CMul(CScale(z_K, kk), boundary);
         const C os{hn::Sub(hn::Mul(dsum.re, hn::Set(d, -2.0)), t.re), hn::Sub(hn::Mul(dsum.im, hn::Set(d, -2.0)), t.im)};

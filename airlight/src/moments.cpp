@@ -470,7 +470,7 @@ cplx series_boundary(double kk, std::size_t p, const End& a, const End& b, doubl
   return {-(diff.imag() * kinv), diff.real() * kinv};
 }
 
-// The one-term estimate (level 2, any ends): the particular solution of the recurrence for each
+// The one-term estimate (the last level, any ends): the particular solution of the recurrence for each
 // end's geometric right-hand side -2 w e^{ikθ}, for k ≫ 1
 //   M_k ≈ X_b e^{ikθb} - X_a e^{ikθa},  X = -w / (H + cos θ - ik (1 - sin θ)),
 // which cuts the error of the start from |M_K| to O(|M_K|/(K (1 - sin θ))) (measured 100-
@@ -483,6 +483,26 @@ cplx particular_boundary(double H, double kk, std::size_t p, const End& a, const
     return cmul(cplx(r.real() * -w, r.imag() * -w), power_double(end.e, p));
   };
   return particular(wb, b) - particular(wa, a);
+}
+
+// M_{K+1} by `level`'s estimate for these ends (K that level's stopping index): on the series
+// levels only where both ends' series converge at K + 1, and on the first levels only with a
+// finite far end (w_b ≠ 0), false otherwise; on the last level always.
+bool level_boundary(int level, double H, std::size_t K, const End& a, const End& b, double wa, double wb, double fb,
+                    cplx& boundary) {
+  const double kk = static_cast<double>(K + 1);
+  if (level + 1 == detail::kOlverLevels) {
+    boundary = particular_boundary(H, kk, K + 1, a, b, wa, wb);
+    return true;
+  }
+  const bool with_b = wb != 0;
+  if (!with_b && level < detail::kOlverFirstInfiniteLevel) return false;
+  // The far end first: nearer π/2, its series fails more often.
+  const double tol = detail::kOlverLevelSeriesTolerance[level];
+  cplx sum_a, sum_b = 0;
+  if ((with_b && !end_series(b, H, kk, tol, sum_b)) || !end_series(a, H, kk, tol, sum_a)) return false;
+  boundary = series_boundary(kk, K + 1, a, b, fb, with_b, sum_a, sum_b);
+  return true;
 }
 
 // Σ_{k=1}^{N} γ_k M_k on Olver's route from the adjoint z_1..z_K (one level's) in blocks:
@@ -504,23 +524,12 @@ cplx adjoint_sum(const OlverAdjoint::Level& l, std::size_t K, const End& a, cons
 // level 2 where the series converge there, level 3 otherwise), its elimination and adjoint
 // from the cache.
 cplx olver_route_sum(OlverAdjoint& e, std::span<const cplx> gamma, const End& a, const End& b, double wa, double wb,
-               double fb, std::vector<double>& scratch) {
-  const bool with_b = wb != 0;
-  for (int level = with_b ? 0 : detail::kOlverFirstInfiniteLevel;; ++level) {
+                     double fb, std::vector<double>& scratch) {
+  for (int level = 0;; ++level) {
     eliminate(e, level, gamma);
-    const std::size_t K = e.K[level];
-    const double kk = static_cast<double>(K + 1);
     cplx boundary;
-    if (level + 1 < detail::kOlverLevels) {
-      cplx sum_a, sum_b = 0;
-      // The far end first: nearer π/2, its series fails more often.
-      const double tol = detail::kOlverLevelSeriesTolerance[level];
-      if ((with_b && !end_series(b, e.H, kk, tol, sum_b)) || !end_series(a, e.H, kk, tol, sum_a)) continue;
-      boundary = series_boundary(kk, K + 1, a, b, fb, with_b, sum_a, sum_b);
-    } else {
-      boundary = particular_boundary(e.H, kk, K + 1, a, b, wa, wb);
-    }
-    return adjoint_sum(solve_level(e, level), K, a, b, wa, wb, boundary, scratch);
+    if (level_boundary(level, e.H, e.K[level], a, b, wa, wb, fb, boundary))
+      return adjoint_sum(solve_level(e, level), e.K[level], a, b, wa, wb, boundary, scratch);
   }
 }
 
@@ -606,9 +615,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   double sensitivity2 = 1;
   std::size_t k = 1;
   constexpr std::size_t k_limit = 1 << 20;
-  const bool with_b = wb != 0;
   bool crossed[detail::kOlverLevels] = {};
-  for (int l = 0; l < detail::kOlverFirstInfiniteLevel; ++l) crossed[l] = !with_b;
   cplx next = 0;
   cplx c_prev = 0, d_prev = 0;
   for (;; ++k) {
@@ -632,18 +639,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     for (int l = 0; l < detail::kOlverLevels && !stop; ++l) {
       if (crossed[l] || !(sensitivity2 < detail::kOlverLevelSensitivity2[l] || k >= k_limit)) continue;
       crossed[l] = true;
-      const double kk = static_cast<double>(k + 1);
-      if (l + 1 == detail::kOlverLevels) {
-        next = particular_boundary(s.H, kk, k + 1, a, b, wa, wb);
-        stop = true;
-      } else {
-        cplx sum_a, sum_b = 0;
-        const double tol = detail::kOlverLevelSeriesTolerance[l];
-        if ((!with_b || end_series(b, s.H, kk, tol, sum_b)) && end_series(a, s.H, kk, tol, sum_a)) {
-          next = series_boundary(kk, k + 1, a, b, fb, with_b, sum_a, sum_b);
-          stop = true;
-        }
-      }
+      stop = level_boundary(l, s.H, k, a, b, wa, wb, fb, next);
     }
     if (stop) break;
   }
