@@ -107,9 +107,10 @@ endif()
 configure_file(cli/src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/haze/version.hpp @ONLY)
 
 # ---------------------------------------------------------------------------
-# Modules (dependencies point one way: airlight <- shadows <- renderer <- cli)
+# Modules (dependencies point one way: airlight <- methods, shadows <- renderer <- cli)
 # ---------------------------------------------------------------------------
 add_subdirectory(airlight)
+add_subdirectory(methods)
 add_subdirectory(shadows)
 add_subdirectory(renderer)
 add_subdirectory(fit)

@@ -52,7 +52,7 @@
 
 #include "expint_detail.hpp"
 #include "haze/airlight/expint.hpp"
-#include "haze/airlight/numerical.hpp"
+#include "haze/airlight/gauss_legendre.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace haze::airlight::HWY_NAMESPACE {

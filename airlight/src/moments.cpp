@@ -52,7 +52,7 @@
 #include <limits>
 
 #include "haze/airlight/expint.hpp"
-#include "haze/airlight/numerical.hpp"
+#include "haze/airlight/gauss_legendre.hpp"
 #include "haze/airlight/simd.hpp"
 
 namespace haze::airlight {

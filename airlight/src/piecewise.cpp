@@ -96,10 +96,8 @@ PiecewiseCosine compact_spot(int n, double cutoff) {
 }
 }  // namespace distribution
 
-PiecewiseMethod::PiecewiseMethod(std::string method_name) : m_name(std::move(method_name)) {
-  m_methods.push_back(make_method(m_name));  // validates the name
-  m_factory = [name = m_name] { return make_method(name); };
-}
+PiecewiseMethod::PiecewiseMethod()
+    : PiecewiseMethod([] { return std::make_unique<ClosedFormMethod>(); }) {}
 
 PiecewiseMethod::PiecewiseMethod(std::function<std::unique_ptr<SegmentMethod>()> factory)
     : m_factory(std::move(factory)) {

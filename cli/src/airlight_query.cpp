@@ -10,6 +10,7 @@
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
+#include "haze/methods/registry.hpp"
 
 namespace {
 
@@ -287,7 +288,7 @@ nlohmann::ordered_json AirlightQueries::evaluate(std::string_view line, long lon
     auto& method = m_methods[query.method];
     if (!method) {
       try {
-        method = std::make_unique<al::PiecewiseMethod>(query.method);
+        method = haze::methods::make_piecewise_method(query.method);
       } catch (const std::invalid_argument& e) {
         m_methods.erase(query.method);
         throw QueryError(std::string("method: ") + e.what());

@@ -30,6 +30,7 @@
 #include "haze/airlight/method.hpp"
 #include "haze/airlight/simd.hpp"
 #include "haze/airlight/piecewise.hpp"
+#include "haze/methods/registry.hpp"
 
 namespace {
 
@@ -285,7 +286,7 @@ int run_bench_order(double seconds, const std::string& csv_path, bool with_paper
       std::vector<double> b(order - 1);
       for (int n = 0; n < order - 1; ++n) b[n] = (2 * n + 1) * std::pow(0.9, n) / (order - 1);
       const auto light = al::distribution::legendre(b);
-      auto method = al::make_method(name);
+      auto method = haze::methods::make_method(name);
       double prep = 0, eval = 0, single = 0;
       checksum += measure(*method, rayleigh, light, prep, eval, single);
       std::printf("%-12s %5d %12.1f %12.1f %12.1f %12.1f\n", name.c_str(), order, prep, eval, prep + eval, single);
@@ -295,7 +296,7 @@ int run_bench_order(double seconds, const std::string& csv_path, bool with_paper
   }
   // Narrow spot: polynomial ς^64 against the compact cone ς^4 on [cos 10°, 1].
   {
-    al::PiecewiseMethod method("closed-form");
+    al::PiecewiseMethod method;
     const al::PiecewiseCosine poly = al::distribution::spot(64);
     const al::PiecewiseCosine cone = al::distribution::compact_spot(4, std::cos(10 * M_PI / 180));
     const al::PiecewiseCosine iso = al::phase::isotropic();

@@ -35,6 +35,7 @@
 #include "command.hpp"
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
+#include "haze/methods/registry.hpp"
 
 namespace {
 
@@ -253,7 +254,7 @@ int run_study(const Options& o) {
   std::vector<std::unique_ptr<al::SegmentMethod>> methods;
   for (const auto& n : names) {
     try {
-      methods.push_back(al::make_method(n));
+      methods.push_back(haze::methods::make_method(n));
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "haze study: --methods: %s\n", e.what());
       return haze::cli::exit_usage;

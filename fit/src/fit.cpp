@@ -4,7 +4,7 @@
 #include "haze/fit/fit.hpp"
 
 #include "haze/airlight/cosine_polynomial.hpp"
-#include "haze/airlight/numerical.hpp"
+#include "haze/airlight/gauss_legendre.hpp"
 
 #include <ceres/ceres.h>
 

@@ -315,7 +315,7 @@ TEST(Batch, PiecewiseMethodForwardsToTheBatch) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> uni(0, 1);
   for (const auto* light : {&plain, &cone}) {
-    al::PiecewiseMethod batched("closed-form"), single("closed-form");
+    al::PiecewiseMethod batched, single;
     double worst = 0;
     for (int trial = 0; trial < 200; ++trial) {
       const al::Vec3 eye{0, 0, 0}, dir = al::normalized(al::Vec3{uni(rng) - 0.5, uni(rng) - 0.5, 1});

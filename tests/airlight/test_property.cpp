@@ -44,6 +44,7 @@
 #include "haze/airlight/geometry.hpp"
 #include "haze/airlight/method.hpp"
 #include "haze/airlight/piecewise.hpp"
+#include "haze/methods/registry.hpp"
 
 namespace {
 
@@ -325,7 +326,7 @@ struct Stats {
 
 void run(const Pools& pools, std::uint64_t seed, long n, Stats& st) {
   Rng rng(seed);
-  al::PiecewiseMethod method("closed-form");
+  al::PiecewiseMethod method;
   for (long i = 0; i < n; ++i) {
     const Query q = random_query(rng, pools);
     const auto start = std::chrono::steady_clock::now();
@@ -433,7 +434,7 @@ TEST(Property, FarTailSegmentsMatchQuadrature) {
   };
   for (const Case& c : cases) {
     const al::RayLightGeometry g = al::ray_light_geometry(c.eye, c.dir, c.light, c.axis);
-    auto closed = al::make_method("closed-form"), gauss = al::make_method("gauss:1024");
+    auto closed = haze::methods::make_method("closed-form"), gauss = haze::methods::make_method("gauss:1024");
     closed->prepare(g, c.phase, c.distribution);
     gauss->prepare(g, c.phase, c.distribution);
     const double L = closed->evaluate(c.sigma_t, c.t0, c.t1), ref = gauss->evaluate(c.sigma_t, c.t0, c.t1);

@@ -21,6 +21,7 @@
 #include "haze/airlight/moments.hpp"
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
+#include "haze/methods/registry.hpp"
 
 namespace {
 
@@ -93,7 +94,7 @@ struct Stats {
 // Runs `method` over the table; calls check(segment, L, mixed error) for each row.
 template <class Check>
 Stats run(const std::vector<Segment>& table, const std::string& method_name, Check check) {
-  auto method = al::make_method(method_name);
+  auto method = haze::methods::make_method(method_name);
   Stats st;
   for (const auto& s : table) {
     const auto g = al::ray_light_geometry(s.eye, s.dir, s.light, s.axis);
@@ -295,7 +296,7 @@ TEST(Segments, PaperMethodRunsWithoutGate) {
   ASSERT_GT(table.size(), 30u);
   std::unique_ptr<al::SegmentMethod> probe;
   try {
-    probe = al::make_method("paper");
+    probe = haze::methods::make_method("paper");
   } catch (const std::invalid_argument&) {
     GTEST_SKIP() << "paper method not built";
   }

@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "haze/airlight/numerical.hpp"
+#include "haze/airlight/gauss_legendre.hpp"
 #include "haze/fit/distribution_file.hpp"
 #include "haze/fit/fit.hpp"
 #include "haze/fit/profile.hpp"

@@ -22,7 +22,8 @@ namespace haze::airlight {
 class SegmentMethod {
  public:
   virtual ~SegmentMethod() = default;
-  // Method name as used on the command line ("closed-form", "paper", "gauss:16", ...).
+  // Method name as used on the command line ("closed-form", "paper", "gauss:16", ...; the
+  // names are made by haze::methods::make_method, methods/include/haze/methods/registry.hpp).
   virtual std::string name() const = 0;
   // Per-(ray, light) setup. phase and distribution must outlive the following evaluate()
   // calls. Allocation happens here only when a larger order than before is seen.
@@ -44,10 +45,6 @@ class SegmentMethod {
   virtual void evaluate_batch(double sigma_t, std::span<const double> t0,
                               std::span<const double> t1, std::span<double> out);
 };
-
-// Creates a method from its command-line name. Throws std::invalid_argument with a
-// message listing the valid names when `name` is unknown.
-std::unique_ptr<SegmentMethod> make_method(std::string_view name);
 
 // The upper bound B of conventions §3 divided by σs·I:
 //   ∫_{t0}^{t1} e^{-σt t} e^{-σt d}/d² dt · max|Φ| · max|D|.

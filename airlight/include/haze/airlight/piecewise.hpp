@@ -60,8 +60,10 @@ PiecewiseCosine compact_spot(int n, double cutoff);
 // underlying method itself.
 class PiecewiseMethod {
  public:
-  explicit PiecewiseMethod(std::string method_name = "closed-form");
-  // With a caller-supplied factory of the underlying method (one instance per piece pair).
+  // Over the closed form (ClosedFormMethod).
+  PiecewiseMethod();
+  // With a caller-supplied factory of the underlying method (one instance per piece pair);
+  // haze::methods::make_piecewise_method makes one from a method name.
   explicit PiecewiseMethod(std::function<std::unique_ptr<SegmentMethod>()> factory);
   std::string name() const { return m_name; }
   // Per-(ray, light) setup; phase and distribution need not outlive the call.

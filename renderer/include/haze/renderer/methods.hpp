@@ -9,7 +9,7 @@
 
 namespace haze::renderer {
 
-// A segment method by command-line name, through airlight::make_method (the same code as
+// A segment method by command-line name, through methods::make_method (the same code as
 // `haze airlight`: closed-form, paper, gauss:N, raymarch:N, raymarch-angle:N, mc-mis:N, ...).
 // Throws std::invalid_argument naming the valid forms.
 std::unique_ptr<airlight::SegmentMethod> make_segment_method(std::string_view name);

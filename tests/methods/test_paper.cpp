@@ -18,9 +18,11 @@
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
-#include "haze/airlight/paper.hpp"
+#include "haze/methods/registry.hpp"
+#include "haze/methods/paper.hpp"
 
-namespace haze::airlight {
+namespace haze::methods {
+using namespace haze::airlight;
 namespace {
 
 // n-point Gauss-Legendre nodes and weights on [-1, 1], Newton on P_n in long double.
@@ -327,4 +329,4 @@ TEST(PaperMethod, DISABLED_ErrorTableByOrder) {
 }
 
 }  // namespace
-}  // namespace haze::airlight
+}  // namespace haze::methods

@@ -1,7 +1,9 @@
 // Pegoraro et al. 2009's dual formulation: Φ·D as a truncated Taylor series in v (and 1/v)
 // against the exact extinction integrals (derivation and the reading of the paper in
 // taylor2009.hpp).
-#include "haze/airlight/taylor2009.hpp"
+#include "haze/methods/taylor2009.hpp"
+
+#include "haze/airlight/gauss_legendre.hpp"
 
 #include <algorithm>
 #include <array>
@@ -12,9 +14,11 @@
 
 #include "haze/airlight/expint.hpp"
 #include "haze/airlight/moments.hpp"
-#include "haze/airlight/numerical.hpp"
+#include "haze/methods/numerical.hpp"
 
-namespace haze::airlight {
+namespace haze::methods {
+
+using namespace haze::airlight;  // the integrand's types and special functions
 namespace {
 
 constexpr int kMaxTerms = 8;
@@ -316,4 +320,4 @@ std::unique_ptr<SegmentMethod> make_taylor2009_method(int terms) {
   return std::make_unique<Taylor2009Method>(terms);
 }
 
-}  // namespace haze::airlight
+}  // namespace haze::methods

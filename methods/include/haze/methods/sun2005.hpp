@@ -37,7 +37,11 @@
 
 #include "haze/airlight/method.hpp"
 
-namespace haze::airlight {
+namespace haze::methods {
+
+using airlight::CosinePolynomial;
+using airlight::RayLightGeometry;
+using airlight::SegmentMethod;
 
 // F(u, v) = ∫_0^v e^{-u tan ξ} dξ tabulated on an n × n grid, u ∈ [0, u_max], v ∈ [0, π/2].
 class Sun2005Table {
@@ -71,4 +75,4 @@ double sun2005_f(double u, double v);
 // medium) is returned as 0.
 std::unique_ptr<SegmentMethod> make_sun2005_method(int table_size = 512);
 
-}  // namespace haze::airlight
+}  // namespace haze::methods

@@ -56,7 +56,7 @@
 // At v = +∞ (t1 = ∞, a < 0): e^{av}·poly → 0 and Ei(av + ia) → -iπ (Im(av + ia) = a < 0),
 // so only L1 survives, with i_0 = π cos a, i_1 = -π sin a.
 // ---------------------------------------------------------------------------------------
-#include "haze/airlight/paper.hpp"
+#include "haze/methods/paper.hpp"
 
 #include <algorithm>
 #include <array>
@@ -66,7 +66,9 @@
 
 #include "haze/airlight/expint.hpp"
 
-namespace haze::airlight {
+namespace haze::methods {
+
+using namespace haze::airlight;  // the integrand's types and special functions
 namespace {
 
 constexpr int k_max_factorial = 170;
@@ -278,4 +280,4 @@ double PaperMethod::evaluate(double sigma_t, double t0, double t1) {
 
 std::unique_ptr<SegmentMethod> make_paper_method() { return std::make_unique<PaperMethod>(); }
 
-}  // namespace haze::airlight
+}  // namespace haze::methods

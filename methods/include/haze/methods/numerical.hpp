@@ -19,7 +19,11 @@
 
 #include "haze/airlight/method.hpp"
 
-namespace haze::airlight {
+namespace haze::methods {
+
+using airlight::CosinePolynomial;
+using airlight::RayLightGeometry;
+using airlight::SegmentMethod;
 
 // The numerical method families, each with one count parameter n ≥ 1.
 enum class NumericalKind {
@@ -46,8 +50,4 @@ class MonteCarloMethod : public SegmentMethod {
   virtual double standard_error() const = 0;
 };
 
-// The n-point Gauss–Legendre rule on [-1, 1]: nodes ascending, weights summing to 2.
-// n ≥ 1; Newton iteration from Tricomi's initial guess.
-void gauss_legendre_rule(int n, std::vector<double>& nodes, std::vector<double>& weights);
-
-}  // namespace haze::airlight
+}  // namespace haze::methods

@@ -18,7 +18,9 @@
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
-#include "haze/airlight/numerical.hpp"
+#include "haze/airlight/gauss_legendre.hpp"
+#include "haze/methods/registry.hpp"
+#include "haze/methods/numerical.hpp"
 
 namespace {
 
@@ -39,7 +41,7 @@ Case smooth(double t1 = 6.0) {
 }
 
 double eval(const std::string& name, const Case& c) {
-  auto m = al::make_method(name);
+  auto m = haze::methods::make_method(name);
   m->prepare(c.g, c.phase, c.dist);
   return m->evaluate(c.sigma_t, c.t0, c.t1);
 }
@@ -96,10 +98,10 @@ TEST(Numerical, MonteCarloWithinFiveStandardErrors) {
     for (const std::string m : {"mc-equiangular", "mc-distance", "mc-mis"}) {
       double prev_se = inf;
       for (int n : {256, 4096, 65536}) {
-        auto method = al::make_method(m + ":" + std::to_string(n));
+        auto method = haze::methods::make_method(m + ":" + std::to_string(n));
         method->prepare(c.g, c.phase, c.dist);
         const double v = method->evaluate(c.sigma_t, c.t0, c.t1);
-        const double se = dynamic_cast<al::MonteCarloMethod&>(*method).standard_error();
+        const double se = dynamic_cast<haze::methods::MonteCarloMethod&>(*method).standard_error();
         EXPECT_GT(se, 0) << m << ":" << n;
         EXPECT_LE(std::abs(v - ref), 5 * se) << m << ":" << n;
         EXPECT_LT(se, 0.35 * prev_se) << m << ":" << n;  // ~1/√N: factor 1/4 per 16× samples
@@ -160,14 +162,14 @@ TEST(Numerical, DegenerateInputsAreFinite) {
 }
 
 TEST(Numerical, FactoryParsesNamesAndRejectsBadCounts) {
-  EXPECT_EQ(al::make_method("gauss:16")->name(), "gauss:16");
-  EXPECT_EQ(al::make_method("mc:8")->name(), "mc-equiangular:8");
-  EXPECT_EQ(al::make_method("raymarch-angle:3")->name(), "raymarch-angle:3");
+  EXPECT_EQ(haze::methods::make_method("gauss:16")->name(), "gauss:16");
+  EXPECT_EQ(haze::methods::make_method("mc:8")->name(), "mc-equiangular:8");
+  EXPECT_EQ(haze::methods::make_method("raymarch-angle:3")->name(), "raymarch-angle:3");
   for (const char* bad : {"gauss:0", "gauss:-3", "gauss:", "gauss:12x", "gauss:1.5", "mc:abc",
                           "gauss:100000", "gauss", "simpson:8"})
-    EXPECT_THROW(al::make_method(bad), std::invalid_argument) << bad;
+    EXPECT_THROW(haze::methods::make_method(bad), std::invalid_argument) << bad;
   try {
-    al::make_method("raymarch:0");
+    haze::methods::make_method("raymarch:0");
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("raymarch:0"), std::string::npos) << e.what();
@@ -246,7 +248,7 @@ struct ErrorStats {
 };
 
 ErrorStats stats(const std::string& name, const std::vector<Row>& rows) {
-  auto m = al::make_method(name);
+  auto m = haze::methods::make_method(name);
   std::vector<double> e;
   for (const auto& r : rows) e.push_back(mixed_error(*m, r));
   std::sort(e.begin(), e.end());
@@ -257,7 +259,7 @@ TEST(NumericalStudy, ClosedFormBelowItsBoundAndNumericalErrorsFallWithN) {
   const auto rows = load_every(8);
   ASSERT_GT(rows.size(), 100u) << "reference table missing or truncated";
   {
-    auto cf = al::make_method("closed-form");
+    auto cf = haze::methods::make_method("closed-form");
     for (const auto& r : rows) EXPECT_LE(mixed_error(*cf, r), r.order <= 12 ? 1e-12 : 1e-10) << r.id;
   }
   std::vector<Row> smooth;
@@ -296,7 +298,7 @@ TEST(NumericalStudy, PublishedCompetitorsErrorsAreTheirOwn) {
   const auto rows = load_every(1);
   ASSERT_GT(rows.size(), 1000u) << "reference table missing or truncated";
   std::vector<Row> iso, in_table, extrapolated;
-  auto sun = al::make_method("sun2005");
+  auto sun = haze::methods::make_method("sun2005");
   for (const auto& r : rows) {
     const bool supported = sun->unsupported(r.phase, r.dist).empty();
     EXPECT_EQ(supported, r.phase.order() == 0 && r.dist.order() == 0) << r.id;
@@ -322,7 +324,7 @@ TEST(NumericalStudy, PublishedCompetitorsErrorsAreTheirOwn) {
   // With Φ·D constant the Taylor series is exact and taylor:K is a closed form: only the
   // integration is left, exact to rounding.
   for (const char* name : {"taylor:4", "taylor:6"}) {
-    auto m = al::make_method(name);
+    auto m = haze::methods::make_method(name);
     for (const auto& r : iso) EXPECT_LE(mixed_error(*m, r), 1e-12) << name << " " << r.id;
   }
 }

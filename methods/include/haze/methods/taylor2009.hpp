@@ -50,7 +50,11 @@
 
 #include "haze/airlight/method.hpp"
 
-namespace haze::airlight {
+namespace haze::methods {
+
+using airlight::CosinePolynomial;
+using airlight::RayLightGeometry;
+using airlight::SegmentMethod;
 
 // The "taylor:K" SegmentMethod, K = 1..8 Taylor terms per region (4 and 6 are the seed paper's
 // configurations). Accepts any Φ and D. Never NaN/Inf (non-finite results are returned as 0).
@@ -64,4 +68,4 @@ enum class Taylor2009Region { near_end, middle, far_end };
 void taylor2009_coefficients(const CosinePolynomial& phase, const CosinePolynomial& distribution,
                              double d_el, double d_c, Taylor2009Region region, std::span<double> out);
 
-}  // namespace haze::airlight
+}  // namespace haze::methods

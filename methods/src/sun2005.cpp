@@ -1,6 +1,8 @@
 // Sun et al. 2005's airlight model with its tabulated F(u, v) (declarations and the derivation
 // in sun2005.hpp).
-#include "haze/airlight/sun2005.hpp"
+#include "haze/methods/sun2005.hpp"
+
+#include "haze/airlight/gauss_legendre.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +10,11 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "haze/airlight/numerical.hpp"
+#include "haze/methods/numerical.hpp"
 
-namespace haze::airlight {
+namespace haze::methods {
+
+using namespace haze::airlight;  // the integrand's types and special functions
 namespace {
 
 // ∫_a^b e^{-u tan ξ} dξ on a cell, 0 ≤ a < b ≤ π/2: 16-point Gauss–Legendre on each half.
@@ -143,4 +147,4 @@ std::unique_ptr<SegmentMethod> make_sun2005_method(int table_size) {
   return std::make_unique<Sun2005Method>(table_size);
 }
 
-}  // namespace haze::airlight
+}  // namespace haze::methods

@@ -12,7 +12,11 @@
 
 #include "haze/airlight/method.hpp"
 
-namespace haze::airlight {
+namespace haze::methods {
+
+using airlight::CosinePolynomial;
+using airlight::RayLightGeometry;
+using airlight::SegmentMethod;
 
 // E(a, v, j) of eq. 30 from i_0, i_1 (eq. 30's real and imaginary parts of Ei(av + ia)):
 // E = (-1)^{⌊j/2⌋} i_{1 - (j mod 2)}, for any integer j (negative j allowed).
@@ -65,4 +69,4 @@ class PaperMethod final : public SegmentMethod {
 // Factory entry for make_method("paper").
 std::unique_ptr<SegmentMethod> make_paper_method();
 
-}  // namespace haze::airlight
+}  // namespace haze::methods

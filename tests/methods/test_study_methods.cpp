@@ -16,9 +16,11 @@
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
-#include "haze/airlight/numerical.hpp"
-#include "haze/airlight/sun2005.hpp"
-#include "haze/airlight/taylor2009.hpp"
+#include "haze/airlight/gauss_legendre.hpp"
+#include "haze/methods/registry.hpp"
+#include "haze/methods/numerical.hpp"
+#include "haze/methods/sun2005.hpp"
+#include "haze/methods/taylor2009.hpp"
 
 namespace {
 
@@ -33,13 +35,13 @@ nlohmann::json sun_reference() {
 TEST(Sun2005, TableNodesMatchMpmath) {
   const auto ref = sun_reference();
   ASSERT_EQ(ref["n"].get<int>(), 512);
-  const auto table = al::Sun2005Table::shared(512);
+  const auto table = haze::methods::Sun2005Table::shared(512);
   int nodes = 0;
   for (const auto& p : ref["points"]) {
     const double f = std::stod(p["F"].get<std::string>());
     const int i = p["i"].get<int>(), j = p["j"].get<int>();
     // The direct quadrature, at every point.
-    EXPECT_NEAR(al::sun2005_f(p["u"].get<double>(), p["v"].get<double>()), f, 1e-14) << p.dump();
+    EXPECT_NEAR(haze::methods::sun2005_f(p["u"].get<double>(), p["v"].get<double>()), f, 1e-14) << p.dump();
     if (i < 0) continue;
     ++nodes;
     EXPECT_NEAR(table->node(i, j), f, 2e-15) << p.dump();
@@ -54,7 +56,7 @@ TEST(Sun2005, BilinearErrorFallsAsTheTableGrows) {
   const auto ref = sun_reference();
   double prev = inf;
   for (int n : {64, 256, 1024}) {
-    const auto table = al::Sun2005Table::shared(n);
+    const auto table = haze::methods::Sun2005Table::shared(n);
     double worst = 0;
     for (const auto& p : ref["points"]) {
       if (p["i"].get<int>() >= 0) continue;
@@ -75,10 +77,10 @@ TEST(Sun2005, ExactWithoutExtinctionAndCloseInsideTheTable) {
   const auto g = geometry();
   const auto phase = al::phase::isotropic();
   const auto light = al::distribution::isotropic();
-  auto sun = al::make_method("sun2005");
-  auto cf = al::make_method("closed-form");
+  auto sun = haze::methods::make_method("sun2005");
+  auto cf = haze::methods::make_method("closed-form");
   EXPECT_EQ(sun->name(), "sun2005");
-  EXPECT_EQ(al::make_method("sun2005:64")->name(), "sun2005:64");
+  EXPECT_EQ(haze::methods::make_method("sun2005:64")->name(), "sun2005:64");
   sun->prepare(g, phase, light);
   cf->prepare(g, phase, light);
   for (auto [t0, t1] : {std::pair{0.0, 6.0}, std::pair{0.5, 1.5}, std::pair{3.0, inf}}) {
@@ -94,7 +96,7 @@ TEST(Sun2005, ExactWithoutExtinctionAndCloseInsideTheTable) {
 }
 
 TEST(Sun2005, RefusesAnisotropicInputs) {
-  auto sun = al::make_method("sun2005");
+  auto sun = haze::methods::make_method("sun2005");
   const auto g = geometry();
   EXPECT_TRUE(sun->unsupported(al::phase::isotropic(), al::distribution::isotropic()).empty());
   const std::string why = sun->unsupported(al::phase::rayleigh(), al::distribution::isotropic());
@@ -109,7 +111,7 @@ TEST(Sun2005, RefusesAnisotropicInputs) {
   }
   // Every other method accepts everything.
   for (const char* name : {"closed-form", "gauss:8", "taylor:4"})
-    EXPECT_TRUE(al::make_method(name)->unsupported(al::phase::rayleigh(), al::distribution::spot(4)).empty());
+    EXPECT_TRUE(haze::methods::make_method(name)->unsupported(al::phase::rayleigh(), al::distribution::spot(4)).empty());
 }
 
 TEST(Taylor2009, ExactForConstantPhaseAndLightWithoutExtinction) {
@@ -118,10 +120,10 @@ TEST(Taylor2009, ExactForConstantPhaseAndLightWithoutExtinction) {
   const auto g = geometry();
   const auto phase = al::phase::isotropic();
   const auto light = al::distribution::isotropic();
-  auto cf = al::make_method("closed-form");
+  auto cf = haze::methods::make_method("closed-form");
   cf->prepare(g, phase, light);
   for (const char* name : {"taylor:1", "taylor:4", "taylor:6"}) {
-    auto m = al::make_method(name);
+    auto m = haze::methods::make_method(name);
     m->prepare(g, phase, light);
     for (double t0 : {0.0, 2.5, 3.5}) {
       const double ref = cf->evaluate(0, t0, inf);
@@ -131,11 +133,11 @@ TEST(Taylor2009, ExactForConstantPhaseAndLightWithoutExtinction) {
 }
 
 TEST(Taylor2009, NamesAndCounts) {
-  EXPECT_EQ(al::make_method("taylor:4")->name(), "taylor:4");
-  EXPECT_EQ(al::make_method("taylor:6")->name(), "taylor:6");
-  EXPECT_THROW(al::make_method("taylor:0"), std::invalid_argument);
-  EXPECT_THROW(al::make_method("taylor:9"), std::invalid_argument);
-  EXPECT_THROW(al::make_method("sun2005:1"), std::invalid_argument);
+  EXPECT_EQ(haze::methods::make_method("taylor:4")->name(), "taylor:4");
+  EXPECT_EQ(haze::methods::make_method("taylor:6")->name(), "taylor:6");
+  EXPECT_THROW(haze::methods::make_method("taylor:0"), std::invalid_argument);
+  EXPECT_THROW(haze::methods::make_method("taylor:9"), std::invalid_argument);
+  EXPECT_THROW(haze::methods::make_method("sun2005:1"), std::invalid_argument);
 }
 
 // Φ·D at light angle θ.
@@ -151,17 +153,17 @@ TEST(Taylor2009, CoefficientsAreTheTaylorSeries) {
   const auto light = al::distribution::spot(4);
   // Near each expansion point the K-term series agrees to O(x^K).
   struct Region {
-    al::Taylor2009Region region;
+    haze::methods::Taylor2009Region region;
     double (*theta)(double);
   };
   const Region regions[] = {
-      {al::Taylor2009Region::near_end, [](double v) { return 2 * std::atan(v) - M_PI / 2; }},
-      {al::Taylor2009Region::middle, [](double u) { return std::atan(u); }},
-      {al::Taylor2009Region::far_end, [](double w) { return M_PI / 2 - 2 * std::atan(w); }},
+      {haze::methods::Taylor2009Region::near_end, [](double v) { return 2 * std::atan(v) - M_PI / 2; }},
+      {haze::methods::Taylor2009Region::middle, [](double u) { return std::atan(u); }},
+      {haze::methods::Taylor2009Region::far_end, [](double w) { return M_PI / 2 - 2 * std::atan(w); }},
   };
   for (const auto& r : regions) {
     std::vector<double> c(6);
-    al::taylor2009_coefficients(phase, light, g.d_el, g.d_c, r.region, c);
+    haze::methods::taylor2009_coefficients(phase, light, g.d_el, g.d_c, r.region, c);
     for (double x : {1e-2, 2e-2}) {
       double series = 0, p = 1;
       for (double ck : c) {
@@ -188,7 +190,7 @@ double truncated_series_integral(const al::CosinePolynomial& phase, const al::Co
   std::vector<double> c[3];
   for (int r = 0; r < 3; ++r) {
     c[r].resize(k);
-    al::taylor2009_coefficients(phase, light, g.d_el, g.d_c, static_cast<al::Taylor2009Region>(r), c[r]);
+    haze::methods::taylor2009_coefficients(phase, light, g.d_el, g.d_c, static_cast<haze::methods::Taylor2009Region>(r), c[r]);
   }
   const double edges[4] = {-M_PI / 2, -M_PI / 4, M_PI / 4, M_PI / 2};
   double total = 0;
@@ -223,7 +225,7 @@ TEST(Taylor2009, IntegratesItsOwnSeriesExactly) {
   for (int k : {1, 2, 4, 6, 8}) {
     // The w = 1/v recurrence K_k = 2 G_{-k} - K_{k-2} cancels by ~v² ≥ 5.8 per step: 1e-11 at K = 8.
     const double tol = k <= 6 ? 1e-12 : 1e-10;
-    auto m = al::make_method("taylor:" + std::to_string(k));
+    auto m = haze::methods::make_method("taylor:" + std::to_string(k));
     m->prepare(g, phase, light);
     for (double st : {0.0, 0.3, 3.0})
       for (auto [t0, t1] : {std::pair{0.0, 0.9}, std::pair{1.5, 2.5}, std::pair{3.5, 8.0}, std::pair{0.0, 6.0},

@@ -1,0 +1,12 @@
+#pragma once
+// Gauss–Legendre rules: the closed form's short-interval rule (moments.cpp, batch.cpp), the
+// fitter's projections and the numerical competitors all take their nodes from here.
+#include <vector>
+
+namespace haze::airlight {
+
+// The n-point Gauss–Legendre rule on [-1, 1]: nodes ascending, weights summing to 2.
+// n ≥ 1; Newton iteration from Tricomi's initial guess, error ~1 ulp; O(n²) work.
+void gauss_legendre_rule(int n, std::vector<double>& nodes, std::vector<double>& weights);
+
+}  // namespace haze::airlight

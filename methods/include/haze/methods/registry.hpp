@@ -1,0 +1,21 @@
+#pragma once
+// Every segment method by its command-line name: the closed form and its competitors, for
+// `haze airlight`'s "method", `haze render --method`, `haze study` and `haze bench`.
+#include <memory>
+#include <string_view>
+
+#include "haze/airlight/method.hpp"
+#include "haze/airlight/piecewise.hpp"
+
+namespace haze::methods {
+
+// Creates a method from its name: closed-form, paper, sun2005[:N], taylor:K, gauss:N,
+// raymarch:N, raymarch-angle:N, mc[-equiangular|-distance|-mis]:N.
+// Throws std::invalid_argument with a message listing the valid names when `name` is
+// unknown, or naming the range when its parameter is out of range.
+std::unique_ptr<airlight::SegmentMethod> make_method(std::string_view name);
+
+// The piecewise wrapper (piecewise.hpp) over the method of that name; throws as make_method.
+std::unique_ptr<airlight::PiecewiseMethod> make_piecewise_method(std::string_view name);
+
+}  // namespace haze::methods

@@ -1,0 +1,83 @@
+// Method names (registry.hpp).
+#include "haze/methods/registry.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "haze/airlight/closed_form.hpp"
+#include "haze/methods/numerical.hpp"
+#include "haze/methods/paper.hpp"
+#include "haze/methods/sun2005.hpp"
+#include "haze/methods/taylor2009.hpp"
+
+namespace haze::methods {
+
+namespace {
+
+constexpr std::string_view kNames =
+    "closed-form, paper, gauss:N, raymarch:N, raymarch-angle:N, mc:N, mc-equiangular:N, "
+    "mc-distance:N, mc-mis:N, sun2005, sun2005:N, taylor:K";
+
+[[noreturn]] void bad_parameter(std::string_view name, std::string_view what, std::string_view got) {
+  throw std::invalid_argument("method '" + std::string(name) + "': the " + std::string(what) + ", got '" +
+                              std::string(got) + "'");
+}
+
+// The integer after "family:" within [lo, hi], or a usage error naming the range.
+int count_after(std::string_view name, std::string_view count, int lo, int hi) {
+  long long n = 0;
+  const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
+  if (count.empty() || ec != std::errc() || end != count.data() + count.size() || n < lo || n > hi)
+    bad_parameter(name, "count after ':' must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi),
+                  count);
+  return static_cast<int>(n);
+}
+
+// The tolerance after "family:" within [1e-14, 0.1] ("1e-6", "0.001"), or a usage error.
+double tolerance_after(std::string_view name, std::string_view text) {
+  double tol = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), tol);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !(tol >= 1e-14 && tol <= 0.1))
+    bad_parameter(name, "tolerance after ':' must be a number in [1e-14, 0.1]", text);
+  return tol;
+}
+
+}  // namespace
+
+std::unique_ptr<airlight::SegmentMethod> make_method(std::string_view name) {
+  if (name == "closed-form") return std::make_unique<airlight::ClosedFormMethod>();
+  if (name == "paper") return make_paper_method();
+  if (name == "sun2005") return make_sun2005_method(512);
+  static constexpr std::pair<std::string_view, NumericalKind> families[] = {
+      {"gauss", NumericalKind::gauss},
+      {"raymarch", NumericalKind::raymarch},
+      {"raymarch-angle", NumericalKind::raymarch_angle},
+      {"mc", NumericalKind::mc_equiangular},
+      {"mc-equiangular", NumericalKind::mc_equiangular},
+      {"mc-distance", NumericalKind::mc_distance},
+      {"mc-mis", NumericalKind::mc_mis},
+  };
+  const auto colon = name.find(':');
+  if (colon != std::string_view::npos) {
+    const std::string_view family = name.substr(0, colon), param = name.substr(colon + 1);
+    // Sun et al. 2005 with an N × N table of F(u, v); Pegoraro et al. 2009 with K Taylor terms.
+    if (family == "sun2005") return make_sun2005_method(count_after(name, param, 2, 4096));
+    if (family == "taylor") return make_taylor2009_method(count_after(name, param, 1, 8));
+    for (const auto& [fname, kind] : families)
+      if (family == fname)
+        return make_numerical_method(kind, count_after(name, param, 1, kind == NumericalKind::gauss ? 4096 : 1 << 24));
+  }
+  throw std::invalid_argument("unknown method '" + std::string(name) + "' (expected one of: " + std::string(kNames) +
+                              ")");
+}
+
+std::unique_ptr<airlight::PiecewiseMethod> make_piecewise_method(std::string_view name) {
+  make_method(name);  // validates the name before the factory is stored
+  return std::make_unique<airlight::PiecewiseMethod>(
+      [n = std::string(name)] { return make_method(n); });
+}
+
+}  // namespace haze::methods
