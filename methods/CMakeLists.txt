@@ -1,6 +1,6 @@
 # haze::methods — every segment method by name: the closed form's competitors (the seed
 # paper's own form, Sun et al. 2005, Pegoraro et al. 2009, fixed-count Gauss, ray marching,
-# Monte Carlo) and the registry that names them all.
+# Monte Carlo, the graded and adaptive quadratures) and the registry that names them all.
 # Used by haze study, haze bench, haze airlight's "method" and haze render --method; the
 # closed form itself (haze::airlight) needs none of it.
 file(GLOB HAZE_METHODS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -10,6 +11,7 @@
 #include "haze/airlight/closed_form.hpp"
 #include "haze/methods/numerical.hpp"
 #include "haze/methods/paper.hpp"
+#include "haze/methods/quadrature.hpp"
 #include "haze/methods/sun2005.hpp"
 #include "haze/methods/taylor2009.hpp"
 
@@ -19,7 +21,7 @@ namespace {
 
 constexpr std::string_view kNames =
     "closed-form, paper, gauss:N, raymarch:N, raymarch-angle:N, mc:N, mc-equiangular:N, "
-    "mc-distance:N, mc-mis:N, sun2005, sun2005:N, taylor:K";
+    "mc-distance:N, mc-mis:N, sun2005, sun2005:N, taylor:K, graded:TOL, graded-m:M[/M/M], gk:TOL";
 
 [[noreturn]] void bad_parameter(std::string_view name, std::string_view what, std::string_view got) {
   throw std::invalid_argument("method '" + std::string(name) + "': the " + std::string(what) + ", got '" +
@@ -36,13 +38,16 @@ int count_after(std::string_view name, std::string_view count, int lo, int hi) {
   return static_cast<int>(n);
 }
 
-// The tolerance after "family:" within [1e-14, 0.1] ("1e-6", "0.001"), or a usage error.
-double tolerance_after(std::string_view name, std::string_view text) {
-  double tol = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), tol);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !(tol >= 1e-14 && tol <= 0.1))
-    bad_parameter(name, "tolerance after ':' must be a number in [1e-14, 0.1]", text);
-  return tol;
+// The number after "family:" within [lo, hi] ("1e-6", "0.001", "2.5"), or a usage error.
+double number_after(std::string_view name, std::string_view text, double lo, double hi, std::string_view what) {
+  double x = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !(x >= lo && x <= hi)) {
+    char range[64];
+    std::snprintf(range, sizeof range, " after ':' must be a number in [%g, %g]", lo, hi);
+    bad_parameter(name, std::string(what) + range, text);
+  }
+  return x;
 }
 
 }  // namespace
@@ -66,6 +71,21 @@ std::unique_ptr<airlight::SegmentMethod> make_method(std::string_view name) {
     // Sun et al. 2005 with an N × N table of F(u, v); Pegoraro et al. 2009 with K Taylor terms.
     if (family == "sun2005") return make_sun2005_method(count_after(name, param, 2, 4096));
     if (family == "taylor") return make_taylor2009_method(count_after(name, param, 1, 8));
+    if (family == "graded") return make_quadrature_method(QuadratureKind::graded, number_after(name, param, 1e-14, 0.1, "tolerance"));
+    if (family == "graded-m") {
+      // One multiplier for every panel kind, or near/middle/far.
+      GradedMultipliers m;
+      const auto slash = param.find('/'), slash2 = param.rfind('/');
+      if (slash == std::string_view::npos) {
+        m.near = m.middle = m.far = number_after(name, param, 0.1, 20, "multiplier");
+      } else {
+        m.near = number_after(name, param.substr(0, slash), 0.1, 20, "near multiplier");
+        m.middle = number_after(name, param.substr(slash + 1, slash2 - slash - 1), 0.1, 20, "middle multiplier");
+        m.far = number_after(name, param.substr(slash2 + 1), 0.1, 20, "far multiplier");
+      }
+      return make_graded_method_with_multipliers(m);
+    }
+    if (family == "gk") return make_quadrature_method(QuadratureKind::adaptive_kronrod, number_after(name, param, 1e-14, 0.1, "tolerance"));
     for (const auto& [fname, kind] : families)
       if (family == fname)
         return make_numerical_method(kind, count_after(name, param, 1, kind == NumericalKind::gauss ? 4096 : 1 << 24));

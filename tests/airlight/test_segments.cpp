@@ -2,8 +2,10 @@
 // (make_segment_reference.py). Mixed error as in conventions §3:
 //   |L - L_ref| / (|L_ref| + 1e-3·B).
 // closed-form is gated at 1e-12 for total order ≤ 12 and 1e-10 up to total order 32, never
-// NaN/Inf, never below -1e-12·B. Other methods run on the same table without a gate; the
-// worst error per order is printed for the study.
+// NaN/Inf, never below -1e-12·B. The tolerance-driven quadratures (graded:TOL, gk:TOL) are
+// gated at their requested tolerance on every row (the tables are held out of the graded
+// rule's calibration, tools/calibrate_graded.py). Other methods run on the same table without
+// a gate; the worst error per order is printed for the study.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -304,6 +306,50 @@ TEST(Segments, PaperMethodRunsWithoutGate) {
     ASSERT_TRUE(std::isfinite(L)) << s.id;  // finite always, accurate or not
   });
   print("paper", st);
+}
+
+// Every row of both tables (and of the σt = 0 table) within the requested tolerance, for the
+// graded rule (a-priori node counts) and adaptive Gauss–Kronrod (error estimate), at the four
+// tolerances the study sweeps.
+TEST(Segments, QuadraturesMeetTheirToleranceOnEveryRow) {
+  std::vector<Segment> table = load("segments.jsonl");
+  for (const char* name : {"segments_high_order.jsonl", "segments_sigma_t_zero.jsonl"}) {
+    const auto more = load(name);
+    table.insert(table.end(), more.begin(), more.end());
+  }
+  ASSERT_GE(table.size(), 1300u);
+  for (const char* family : {"graded", "gk"})
+    for (const char* tol : {"1e-3", "1e-6", "1e-9", "1e-12"}) {
+      const std::string name = std::string(family) + ":" + tol;
+      const double gate = std::stod(tol);
+      double worst = 0;
+      std::string worst_id;
+      const Stats st = run(table, name, [&](const Segment& s, double L, double err) {
+        ASSERT_TRUE(std::isfinite(L)) << name << " " << s.id;
+        EXPECT_LE(err, gate) << name << " " << s.id << " L " << L << " ref " << s.ref;
+        if (err > worst) {
+          worst = err;
+          worst_id = s.id;
+        }
+      });
+      EXPECT_EQ(st.non_finite, 0) << name;
+      std::printf("  %-10s worst mixed error %.2e (%s), most negative L/B %.2e\n", name.c_str(), worst,
+                  worst_id.c_str(), st.worst_negative);
+    }
+}
+
+TEST(Segments, QuadratureNamesAndParameters) {
+  EXPECT_EQ(haze::methods::make_method("graded:1e-6")->name(), "graded:1e-06");
+  EXPECT_EQ(haze::methods::make_method("gk:0.001")->name(), "gk:0.001");
+  EXPECT_EQ(haze::methods::make_method("graded-m:2/3/4")->name(), "graded-m:2/3/4");
+  for (const char* bad : {"graded:0", "graded:1", "graded:", "gk:1e-15", "gk:abc", "graded-m:0.05", "graded-m:2/x/4"})
+    EXPECT_THROW(haze::methods::make_method(bad), std::invalid_argument) << bad;
+  try {
+    haze::methods::make_method("gk:1");
+    ADD_FAILURE() << "gk:1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "method 'gk:1': the tolerance after ':' must be a number in [1e-14, 0.1], got '1'");
+  }
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 namespace haze::methods {
 
 // Creates a method from its name: closed-form, paper, sun2005[:N], taylor:K, gauss:N,
-// raymarch:N, raymarch-angle:N, mc[-equiangular|-distance|-mis]:N.
+// raymarch:N, raymarch-angle:N, mc[-equiangular|-distance|-mis]:N, graded:TOL, gk:TOL.
 // Throws std::invalid_argument with a message listing the valid names when `name` is
 // unknown, or naming the range when its parameter is out of range.
 std::unique_ptr<airlight::SegmentMethod> make_method(std::string_view name);
