@@ -77,7 +77,7 @@ long double quad_v(double a, double va, double vb, int m, int n) {
 }
 
 // A(t0, t1) by composite Gauss-Legendre in θ = atan((t - x_h)/h); with unit_weights the
-// integrand's Φ·D is replaced by 1 (the isotropic integral, for the bound B of §3).
+// integrand's Φ·D is replaced by 1 (the isotropic integral, for the bound B of conventions §3).
 double quad_segment(const RayLightGeometry& g, const CosinePolynomial& phase,
                     const CosinePolynomial& dist, double sigma_t, double t0, double t1,
                     bool unit_weights = false) {

@@ -6,7 +6,7 @@
 // bounded by the function itself, whereas the monomial coefficients of the same
 // polynomial grow like 2^n (paper eq. 13 converts between the two).
 //
-// Two uses, with the conventions of ../shared/conventions.md §1:
+// Two uses, with the conventions of docs/conventions.md §1:
 //  - a phase function Φ(μ) in 1/sr, μ = ω_in·ω_out (μ = +1 forward); the stored series
 //    already includes the 1/(4π): a phase given by the paper's a_n (eq. 11) is stored as
 //    c_n = a_n / (4π);

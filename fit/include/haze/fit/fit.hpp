@@ -8,7 +8,7 @@
 // ∫ P_n dω = 4π δ_{n0}, the fit's total  ∫ f dω = 4π S c_0  equals the table's  Σ w_j y_j
 // exactly, whatever c_1..c_N are: the flux of a light (lm, with y in cd) or the normalisation of
 // a phase function is preserved by construction, and c_1..c_N are the only unknowns.
-// For a light this is conventions.md §1 with b_n = c_n (b_0 = 1) and I = S: D = Σ b_n P_n and
+// For a light this is docs/conventions.md §1 with b_n = c_n (b_0 = 1) and I = S: D = Σ b_n P_n and
 // flux = 4π·I·b_0 = 4π·I. For a phase function a_n = c_n (a_0 = 1, paper eq. 11) and the table
 // is renormalised to ∫ Φ dω = 1.
 //

@@ -5,7 +5,7 @@
 // Angles (type C, the convention of both IES and EULUMDAT): γ ∈ [0°, 180°] is the angle from
 // the luminaire's axis (γ = 0 straight down, the nadir, for a ceiling luminaire) and C ∈ [0°, 360°)
 // the azimuth of the half-plane that contains the direction. haze's light axis is the γ = 0
-// direction, so the distribution argument is ς = cos γ (conventions.md §1).
+// direction, so the distribution argument is ς = cos γ (docs/conventions.md §1).
 #include <cstdint>
 #include <map>
 #include <string>
