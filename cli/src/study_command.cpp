@@ -223,8 +223,8 @@ struct Options {
   int subsample = 1;
   std::string csv;
   double min_ns = 20000;
-  // paper costs ~4.6 ms per segment at total order 12 and ~0.17 s at 24 (README): rows above
-  // this total order are skipped for it.
+  // paper costs ~4.6 ms per segment at total order 12 and ~0.17 s at 24 (docs/performance.md):
+  // rows above this total order are skipped for it.
   int paper_max_order = 12;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 // Scenes: what haze renders, loaded from TOML files (format at parse_scene below and in the
-// README's "Rendering" section).
+// README's "Scene files" section).
 #include <array>
 #include <cstddef>
 #include <cstdint>
