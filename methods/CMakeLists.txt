@@ -6,6 +6,7 @@
 file(GLOB HAZE_METHODS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(haze_methods STATIC ${HAZE_METHODS_SOURCES})
 add_library(haze::methods ALIAS haze_methods)
-target_include_directories(haze_methods PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(haze_methods PUBLIC haze::airlight)
+target_include_directories(haze_methods PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # src/ for Highway HWY_TARGET_INCLUDE re-inclusion
+target_link_libraries(haze_methods PUBLIC haze::airlight PRIVATE hwy::hwy)
 haze_target_defaults(haze_methods)

@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "haze/airlight/gauss_legendre.hpp"
+#include "haze/airlight/simd.hpp"
+#include "quadrature_nodes.hpp"
 
 namespace haze::methods {
 
@@ -160,108 +162,50 @@ double phi_offset(const Segment& sg, double dv) {
 // Node buffers: sin θ, cos θ, and the weight including the Jacobian and the extinction.
 struct Nodes {
   std::vector<double> s, c, w;
+  std::size_t size() const { return s.size(); }
   void clear() {
     s.clear();
     c.clear();
     w.clear();
   }
-  void add_v(double v, double weight) {
-    const double wv = v <= 1 ? v : 1 / v;
-    const double q = 1 / (1 + wv * wv);
-    s.push_back(v >= 1 ? (1 - wv * wv) * q : -(1 - wv * wv) * q);
-    c.push_back(2 * wv * q);
-    w.push_back(weight);
+  void resize(std::size_t n) {
+    s.resize(n);
+    c.resize(n);
+    w.resize(n);
   }
 };
 
-// Appends the n-point rule `rule` (on [-1, 1], or Laguerre on [0, ∞)) mapped onto panel p,
-// or the 15 Kronrod points when it is null, with weights for ∫ e^{-H(v - va)} (...) dθ.
-void add_panel(const Segment& sg, const Panel& p, const Rule* rule, Nodes& out) {
-  const bool kronrod = rule == nullptr;
-  const int n = kronrod ? 15 : static_cast<int>(rule->x.size());
-  auto node = [&](int i, double& x, double& w) {
-    if (!kronrod) {
-      x = rule->x[i];
-      w = rule->w[i];
-      return;
+// The 15 Kronrod points as a rule on [-1, 1] (ascending).
+const Rule& kronrod_rule() {
+  static const Rule r = [] {
+    Rule k;
+    for (int i = 0; i < 15; ++i) {
+      const int m = i < 8 ? i : 14 - i;
+      k.x.push_back(i < 8 ? -kXk[m] : kXk[m]);
+      k.w.push_back(kWk[m]);
     }
-    const int k = i < 8 ? i : 14 - i;
-    x = i < 8 ? -kXk[k] : kXk[k];
-    w = kWk[k];
-  };
-  const double H = sg.H;
-  switch (p.var) {
-    case Var::phi: {
-      const double half = 0.5 * (p.b - p.a), mid = 0.5 * (p.a + p.b);
-      const double cos_a = std::cos(sg.phi_a);
-      for (int i = 0; i < n; ++i) {
-        double x, w;
-        node(i, x, w);
-        const double delta = mid + half * x;  // φ - φ_a
-        const double phi = sg.phi_a + delta;
-        const double dv = H > 0 ? std::sin(delta) / (std::cos(phi) * cos_a) : 0.0;
-        out.add_v(std::tan(phi), 2 * half * w * (H > 0 ? std::exp(-H * dv) : 1.0));
-      }
-      break;
-    }
-    case Var::rho: {
-      const double half = 0.5 * (p.b - p.a), mid = 0.5 * (p.a + p.b);
-      for (int i = 0; i < n; ++i) {
-        double x, w;
-        node(i, x, w);
-        const double r = mid + half * x;  // ρ - ln v_a
-        const double v = sg.va * std::exp(r);
-        const double e = H > 0 ? std::exp(-H * sg.va * std::expm1(r)) : 1.0;
-        const double wv = v <= 1 ? v : 1 / v;
-        out.add_v(v, half * w * e * (2 * wv / (1 + wv * wv)));
-      }
-      break;
-    }
-    case Var::s_finite: {
-      const double half = 0.5 * (p.b - p.a), mid = 0.5 * (p.a + p.b);
-      for (int i = 0; i < n; ++i) {
-        double x, w;
-        node(i, x, w);
-        const double s = mid + half * x;
-        const double v = sg.va + s / H;
-        out.add_v(v, half * w * std::exp(-s) * 2 / (H * (1 + v * v)));
-      }
-      break;
-    }
-    case Var::s_laguerre: {
-      for (int i = 0; i < n; ++i) {
-        const double s = p.a + rule->x[i];
-        const double v = sg.va + s / H;
-        out.add_v(v, rule->w[i] * std::exp(-p.a) * 2 / (H * (1 + v * v)));
-      }
-      break;
-    }
-  }
+    return k;
+  }();
+  return r;
 }
 
-// Σ c_k P_k(x_i) for every node at once: Clenshaw over the node array (the inner loop runs over
-// nodes, so it vectorises). Plain Clenshaw, error ≲ order²/100 ulps of Σ|c_k| at x = ±1
-// (cosine_polynomial.hpp): ≤ 1e-13 relative up to order 128, below every tolerance offered.
-void legendre_at(const std::vector<double>& c, const double* x, int n, double* out,
-                 std::vector<double>& b1, std::vector<double>& b2) {
-  const int order = static_cast<int>(c.size()) - 1;
-  if (order == 0) {
-    std::fill(out, out + n, c[0]);
-    return;
+// Appends the rule (on [-1, 1], or Laguerre's on [0, ∞) for s_laguerre) mapped onto panel p,
+// with weights for ∫ e^{-H(v - v_a)} (...) dθ (quadrature_nodes.hpp).
+void add_panel(const Segment& sg, const Panel& p, const Rule& rule, Nodes& out) {
+  detail::NodeParams np;
+  np.kind = static_cast<int>(p.var);
+  np.H = sg.H;
+  np.va = sg.va;
+  if (p.var == Var::s_laguerre) {
+    np.mid = p.a;
+    np.weight_scale = std::exp(-p.a);
+  } else {
+    np.mid = 0.5 * (p.a + p.b);
+    np.half = 0.5 * (p.b - p.a);
   }
-  b1.assign(n, 0.0);
-  b2.assign(n, 0.0);
-  for (int k = order; k >= 1; --k) {
-    const double alpha = (2.0 * k + 1) / (k + 1), beta = -(k + 1.0) / (k + 2);
-    const double ck = c[k];
-    for (int i = 0; i < n; ++i) {
-      const double b0 = ck + alpha * x[i] * b1[i] + beta * b2[i];
-      b2[i] = b1[i];
-      b1[i] = b0;
-    }
-  }
-  // f = c_0 + x b_1 - (1/2) b_2.
-  for (int i = 0; i < n; ++i) out[i] = c[0] + x[i] * b1[i] - 0.5 * b2[i];
+  const std::size_t at = out.size(), n = rule.x.size();
+  out.resize(at + n);
+  detail::panel_nodes(np, rule.x.data(), rule.w.data(), n, &out.s[at], &out.c[at], &out.w[at]);
 }
 
 class QuadratureMethod : public airlight::SegmentMethod {
@@ -395,21 +339,23 @@ class QuadratureMethod : public airlight::SegmentMethod {
     return std::clamp(static_cast<int>(std::ceil(m * model)), 1, kMaxModelNodes);
   }
 
-  // Σ w_i Φ(-s_i) D(d_el s_i + d_c c_i) over the buffered nodes; also Σ |w_i Φ D|.
+  // Σ w_i Φ(-s_i) D(d_el s_i + d_c c_i) over the buffered nodes (each term also kept in
+  // m_f_at); also Σ |w_i Φ D|. Φ and D by Clenshaw across the nodes (airlight/simd.hpp).
   double sum_nodes(double* abs_sum = nullptr) {
-    const int n = static_cast<int>(m_nodes.w.size());
+    const std::size_t n = m_nodes.size();
     m_x.resize(n);
     m_phi.resize(n);
     m_d.resize(n);
-    for (int i = 0; i < n; ++i) m_x[i] = -m_nodes.s[i];
-    legendre_at(m_phase->legendre(), m_x.data(), n, m_phi.data(), m_b1, m_b2);
-    for (int i = 0; i < n; ++i)
+    m_f_at.resize(n);
+    for (std::size_t i = 0; i < n; ++i) m_x[i] = -m_nodes.s[i];
+    airlight::legendre_series_batch(m_phase->legendre().data(), m_phase->order(), m_x.data(), m_phi.data(), n);
+    for (std::size_t i = 0; i < n; ++i)
       m_x[i] = std::clamp(m_g.d_el * m_nodes.s[i] + m_g.d_c * m_nodes.c[i], -1.0, 1.0);
-    legendre_at(m_dist->legendre(), m_x.data(), n, m_d.data(), m_b1, m_b2);
+    airlight::legendre_series_batch(m_dist->legendre().data(), m_dist->order(), m_x.data(), m_d.data(), n);
     double sum = 0, abs_total = 0;
-    for (int i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       const double f = m_nodes.w[i] * m_phi[i] * m_d[i];
-      m_f_at.push_back(f);
+      m_f_at[i] = f;
       sum += f;
       abs_total += std::abs(f);
     }
@@ -421,12 +367,11 @@ class QuadratureMethod : public airlight::SegmentMethod {
     Panel p[3];
     const int np = panels(sg, true, p);
     m_nodes.clear();
-    m_f_at.clear();
     const Rules& r = rules();
     for (int k = 0; k < np; ++k) {
       const int n = node_count(extent(sg, p[k]), p[k].var);
       if (p[k].var == Var::s_laguerre) {
-        add_panel(sg, p[k], &r.laguerre[std::min(n, kMaxNodes)], m_nodes);
+        add_panel(sg, p[k], r.laguerre[std::min(n, kMaxNodes)], m_nodes);
         continue;
       }
       // A finite panel that needs more than kPieceNodes nodes (high orders over a wide angle)
@@ -436,7 +381,7 @@ class QuadratureMethod : public airlight::SegmentMethod {
       const double width = (p[k].b - p[k].a) / pieces;
       for (int j = 0; j < pieces; ++j) {
         const double a = p[k].a + j * width, b = j + 1 == pieces ? p[k].b : a + width;
-        add_panel(sg, {p[k].var, a, b}, &r.legendre[each], m_nodes);
+        add_panel(sg, {p[k].var, a, b}, r.legendre[each], m_nodes);
       }
     }
     return sum_nodes();
@@ -450,8 +395,7 @@ class QuadratureMethod : public airlight::SegmentMethod {
   };
   KPanel kronrod(const Segment& sg, const Panel& p) {
     m_nodes.clear();
-    m_f_at.clear();
-    add_panel(sg, p, nullptr, m_nodes);
+    add_panel(sg, p, kronrod_rule(), m_nodes);
     double abs_sum = 0;
     const double k15 = sum_nodes(&abs_sum);
     // The node order of add_panel is -x_0..-x_6, x_7 = 0, x_6..x_0: Gauss nodes are those with
