@@ -42,6 +42,8 @@ TYPICAL = {  # method -> the settings shown in the stability maps and the failur
     "mc-mis": ["1024"],
     "sun2005": ["512"],
     "taylor": ["4", "6"],
+    "graded": ["1e-06"],
+    "gk": ["1e-06"],
 }
 # A method that ran on fewer than this fraction of a mode's rows (sun2005: isotropic rows only;
 # paper: total order <= its cap) is left out of that mode's chart; above it, the legend says
@@ -59,6 +61,8 @@ STYLE = {
     "mc-mis": dict(color="tab:purple", marker="P"),
     "sun2005": dict(color="tab:brown", marker="h"),
     "taylor": dict(color="tab:pink", marker="p"),
+    "graded": dict(color="tab:cyan", marker="d", lw=2.5),
+    "gk": dict(color="tab:gray", marker="<", lw=2.5),
 }
 
 
@@ -93,7 +97,8 @@ def in_mode(r, mode):
 def stats(rs):
     e = np.array([r["err"] for r in rs])
     ns = np.array([r["ns_f"] for r in rs])
-    return dict(worst=float(np.max(e)), median=float(np.median(e)), ns=float(np.median(ns)), n=len(rs))
+    return dict(worst=float(np.max(e)), median=float(np.median(e)), ns=float(np.median(ns)),
+                mean_ns=float(np.mean(ns)), n=len(rs))
 
 
 def save(fig, out, name):
@@ -129,7 +134,7 @@ def pareto(rows, out):
                 sel = [r for r in rs if in_mode(r, mode)]
                 if sel:
                     s = stats(sel)
-                    pts.append((int(p), s))
+                    pts.append((float(p), s))  # a count, or a tolerance (graded, gk)
                     table[(mode, m, p)] = s
             if not pts:
                 continue
@@ -148,7 +153,7 @@ def pareto(rows, out):
                 if len(pts) > 1:
                     for (p, s), xx, yy in zip(pts, x, y):
                         if p in (pts[0][0], pts[-1][0]):
-                            ax.annotate(str(p), (xx, yy), fontsize=7, xytext=(3, 3), textcoords="offset points")
+                            ax.annotate(f"{p:g}", (xx, yy), fontsize=7, xytext=(3, 3), textcoords="offset points")
         for ax, key in zip(axes, ("worst", "median")):
             ax.set_xscale("log")
             ax.set_yscale("log")
@@ -171,11 +176,12 @@ def pareto(rows, out):
 def summary_md(table, sizes, out):
     lines = ["# Fastest setting reaching a worst-case mixed error", "",
              "Per mode and method: the setting with the lowest median ns whose worst mixed error over the "
-             "mode's rows is at most the target (— if none in the sweep). Timings from one run. "
+             "mode's rows is at most the target (median / mean ns per segment; N is the count or, for "
+             "graded and gk, the requested tolerance; — if none in the sweep). Timings from one run. "
              "A method that ran on only part of a mode's rows (sun2005: isotropic rows; paper: total "
              "order within its cap) is marked with the rows it covers, or left blank (·) below half.", ""]
     methods = list(dict.fromkeys(m for (_, m, _) in table))
-    for target in (1e-3, 1e-6, 1e-10):
+    for target in (1e-3, 1e-6, 1e-9, 1e-10, 1e-12):
         lines += [f"## worst mixed error ≤ {target:g}", "",
                   "| mode | " + " | ".join(methods) + " |", "|---" * (len(methods) + 1) + "|"]
         for mode in MODES:
@@ -191,7 +197,8 @@ def summary_md(table, sizes, out):
                     if mo == mode and mm == m and s["worst"] <= target:
                         if best is None or s["ns"] < best[1]:
                             best = (p, s["ns"])
-                cell = "—" if best is None else (f"{best[1]:.0f} ns" + ("" if best[0] == "0" else f" (N={best[0]})"))
+                mean = None if best is None else table[(mode, m, best[0])]["mean_ns"]
+                cell = "—" if best is None else (f"{best[1]:.0f} / {mean:.0f} ns" + ("" if best[0] == "0" else f" (N={best[0]})"))
                 if covered < total:
                     cell += f" [{covered}/{total} rows]"
                 cells.append(cell)

@@ -8,6 +8,9 @@
 // N = 4, 8, 16, ... until its Fig.-5 image error against the closed form (mean over pixels
 // of |ΔL| / mean intensity) is below --target (default 1e-4) or N passes --max-steps. Prints
 // the wall times and the ratio raymarch/closed-form at the first N that meets the target.
+// Then the graded quadrature (methods/quadrature.hpp) at requested tolerances 1e-2, 1e-3, ...
+// down to 1e-12, coarsest first, until its image error meets the same target: its time and
+// the ratio graded/closed-form (below 1 where the quadrature renders faster).
 // --scale renders at a fraction of the scenes' resolution (768×768 for the paper scenes).
 // --search-scale S runs the search for N at that (smaller) scale, then renders raymarch:N at
 // --scale and measures its error there, doubling N at --scale until the target is met: the
@@ -70,9 +73,24 @@ int search_steps(const hr::Scene& scene, const hr::RenderOptions& opt, const hr:
   }
 }
 
+// The coarsest graded:TOL (1e-2, 1e-3, ..., 1e-12) whose image is within target of `ref`.
+std::string search_graded(const hr::Scene& scene, const hr::RenderOptions& opt, const hr::Frame& ref,
+                          const Options& o, hr::Frame& f, double& e) {
+  std::string method;
+  for (int k = 2; k <= 12; ++k) {
+    hr::RenderOptions g = opt;
+    method = g.method = "graded:1e-" + std::to_string(k);
+    f = hr::render(scene, g);
+    e = image_error(f, ref);
+    if (e < o.target) break;
+  }
+  return method;
+}
+
 int run(const Options& o) {
-  std::printf("%-12s %9s %12s %12s %14s %10s %12s %8s\n", "scene", "size", "closed-form", "no shadows",
-              "raymarch:N", "time", "image error", "ratio");
+  std::printf("%-12s %9s %12s %12s %14s %10s %12s %8s %14s %10s %12s %8s\n", "scene", "size", "closed-form",
+              "no shadows", "raymarch:N", "time", "image error", "ratio", "graded:TOL", "time", "image error",
+              "ratio");
   for (const std::string& path : o.scenes) {
     const hr::Scene base = hr::load_scene(path);
     const hr::Scene scene = scaled(base, o.scale);
@@ -114,9 +132,14 @@ int run(const Options& o) {
       e = eh;
     }
     const std::string method = "raymarch:" + std::to_string(n);
-    std::printf("%-12s %9s %10.2f s %10.2f s %14s %8.2f s %12.2e %7.1fx%s%s\n", name.c_str(), size.c_str(),
-                ref.seconds, unshadowed.seconds, method.c_str(), f.seconds, e, f.seconds / ref.seconds,
-                met ? "" : " (target not met)", searched.c_str());
+    hr::Frame fg;
+    double eg = 0;
+    const std::string graded = search_graded(scene, opt, ref, o, fg, eg);
+    std::printf("%-12s %9s %10.2f s %10.2f s %14s %8.2f s %12.2e %7.1fx %14s %8.2f s %12.2e %7.2fx%s%s%s\n",
+                name.c_str(), size.c_str(), ref.seconds, unshadowed.seconds, method.c_str(), f.seconds, e,
+                f.seconds / ref.seconds, graded.c_str(), fg.seconds, eg, fg.seconds / ref.seconds,
+                met ? "" : " (raymarch: target not met)", eg < o.target ? "" : " (graded: target not met)",
+                searched.c_str());
     std::fflush(stdout);
   }
   return haze::cli::exit_ok;
@@ -124,7 +147,7 @@ int run(const Options& o) {
 
 haze::cli::NestedRegistration reg{
     "bench", "render",
-    "Render times of the paper scenes (exact shadows) against ray marching at matched image error",
+    "Render times of the paper scenes (exact shadows) against ray marching and the graded quadrature at matched image error",
     [](CLI::App& sub) -> haze::cli::CommandBody {
       auto o = std::make_shared<Options>();
       sub.add_option("scenes", o->scenes, "scene files (default: alley_thick, underwater, stage)");

@@ -148,6 +148,8 @@ std::vector<std::string> expand(const std::string& m) {
     return sweep({16, 32, 64, 128, 256, 512, 1024, 2048, 4096});
   if (m == "sun2005") return sweep({32, 64, 128, 256, 512, 1024, 2048});  // table size per axis
   if (m == "taylor") return sweep({2, 4, 6, 8});                          // Taylor terms
+  if (m == "graded" || m == "gk")  // requested tolerances
+    return {m + ":1e-3", m + ":1e-6", m + ":1e-9", m + ":1e-12"};
   return {m};
 }
 
@@ -220,7 +222,7 @@ struct Options {
   bool high_order = false;
   std::vector<std::string> methods{"closed-form",    "paper",          "gauss",       "raymarch",
                                    "raymarch-angle", "mc-equiangular", "mc-distance", "mc-mis",
-                                   "sun2005",        "taylor"};
+                                   "sun2005",        "taylor",         "graded",      "gk"};
   int subsample = 1;
   std::string csv;
   double min_ns = 20000;
@@ -325,7 +327,8 @@ haze::cli::Registration reg{
       sub.add_flag("--high-order", o->high_order, "also run segments_high_order.jsonl beside --table");
       sub.add_option("--methods", o->methods,
                      "methods: a family (gauss, raymarch, raymarch-angle, mc-equiangular, mc-distance, "
-                     "mc-mis, sun2005, taylor) sweeps its default counts; name:N is one setting")
+                     "mc-mis, sun2005, taylor, graded, gk) sweeps its default counts or tolerances "
+                     "(graded, gk: 1e-3, 1e-6, 1e-9, 1e-12); name:N is one setting")
           ->delimiter(',');
       sub.add_option("--subsample", o->subsample, "use every K-th row")->check(CLI::PositiveNumber);
       sub.add_option("--csv", o->csv, "write one line per method, parameter and row");
