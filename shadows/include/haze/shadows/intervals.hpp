@@ -11,9 +11,6 @@ struct Interval {
   double t1 = 0;  // end, ≥ t0; may be +∞
 };
 
-// Sorts, drops empty pieces and merges overlapping or touching ones, in place.
-void normalize(std::vector<Interval>& intervals);
-
 // Total length of the intervals (+∞ if any is unbounded).
 double total_length(const std::vector<Interval>& intervals);
 
