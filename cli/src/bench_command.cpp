@@ -225,6 +225,10 @@ int run_bench_order(double seconds, const std::string& csv_path, bool with_paper
   std::ofstream csv;
   if (!csv_path.empty()) {
     csv.open(csv_path);
+    if (!csv) {
+      std::fprintf(stderr, "haze bench order: %s: cannot write the CSV\n", csv_path.c_str());
+      return haze::cli::exit_failure;
+    }
     csv << "method,total_order,ns_prepare,ns_evaluate,ns_segment,ns_single\n";
   }
   using clock = std::chrono::steady_clock;
