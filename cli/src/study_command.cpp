@@ -60,7 +60,13 @@ struct TableError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-al::Vec3 vec(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+// obj[key] as a vector; TableError naming the key and what it holds unless three numbers.
+al::Vec3 vec(const json& obj, const char* key) {
+  const json& j = obj.at(key);
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
+    throw TableError(std::string(key) + ": expected [x, y, z] (three numbers), got " + j.dump());
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
 
 al::CosinePolynomial polynomial(const json& j, bool is_phase) {
   if (j.is_string()) {
@@ -107,13 +113,13 @@ std::vector<Row> load_table(const std::string& path, bool high_table) {
       Row s;
       s.id = q.value("id", std::to_string(out.size()));
       s.case_name = q.value("case", "");
-      s.eye = vec(q.at("eye"));
-      s.dir = vec(q.at("dir"));
+      s.eye = vec(q, "eye");
+      s.dir = vec(q, "dir");
       if (q.contains("t0")) s.t0 = q["t0"].get<double>();
       if (q.contains("t1") && !q["t1"].is_string()) s.t1 = q["t1"].get<double>();
       const json& l = q.at("light");
-      s.light = vec(l.at("position"));
-      if (l.contains("axis")) s.axis = al::normalized(vec(l["axis"]));
+      s.light = vec(l, "position");
+      if (l.contains("axis")) s.axis = al::normalized(vec(l, "axis"));
       s.intensity = l.value("intensity", 1.0);
       if (l.contains("distribution")) s.distribution = polynomial(l["distribution"], false);
       const json& m = q.at("medium");
