@@ -24,6 +24,7 @@
 #include "haze/airlight/closed_form.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <utility>
 
@@ -187,6 +188,8 @@ namespace haze::airlight {
 void ClosedFormMethod::evaluate_batch(std::span<const double> sigma_t, std::span<const double> t0,
                                       std::span<const double> t1, std::span<double> out) {
   const std::size_t n = out.size();
+  assert(sigma_t.size() == n && t0.size() == n && t1.size() == n &&
+         "evaluate_batch: spans of unequal length");
   if (m_lane_scalar.size() < n) m_lane_scalar.resize(n);
   closed_form_batch(m_batch_ray, sigma_t.data(), t0.data(), t1.data(), n, out.data(),
                     m_lane_scalar.data(), m_batch_scratch);

@@ -13,6 +13,7 @@
 #include "haze/airlight/closed_form.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
@@ -202,6 +203,8 @@ double PiecewiseMethod::evaluate(double sigma_t, double t0, double t1) {
 
 void PiecewiseMethod::evaluate_batch(std::span<const double> sigma_t, std::span<const double> t0,
                                      std::span<const double> t1, std::span<double> out) {
+  assert(sigma_t.size() == out.size() && t0.size() == out.size() && t1.size() == out.size() &&
+         "evaluate_batch: spans of unequal length");
   if (m_plain) {
     if (auto* closed_form = dynamic_cast<ClosedFormMethod*>(m_methods[0].get())) {
       closed_form->evaluate_batch(sigma_t, t0, t1, out);
