@@ -1,5 +1,6 @@
 // Method factory and the closed-form isotropic integral used for error bounds.
 #include "haze/airlight/method.hpp"
+#include <cassert>
 
 #include <charconv>
 #include <cmath>
@@ -18,6 +19,7 @@ namespace haze::airlight {
 
 void SegmentMethod::evaluate_batch(double sigma_t, std::span<const double> t0,
                                    std::span<const double> t1, std::span<double> out) {
+  assert(t0.size() == out.size() && t1.size() == out.size() && "evaluate_batch: spans of unequal length");
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = evaluate(sigma_t, t0[i], t1[i]);
 }
 
