@@ -191,7 +191,7 @@ struct Query {
 
 Query parse_query(const json& q) {
   if (!q.is_object()) throw QueryError("expected a JSON object, got " + q.dump());
-  check_keys(q, "query", {"eye", "dir", "t0", "t1", "light", "medium", "method", "id"});
+  check_keys(q, "query", {"eye", "dir", "t0", "t1", "light", "medium", "method", "tol", "id"});
   for (const char* req : {"eye", "dir", "light", "medium"})
     if (!q.contains(req)) throw QueryError(std::string("missing key '") + req + "'");
   Query r;
@@ -237,6 +237,13 @@ Query parse_query(const json& q) {
   if (q.contains("method")) {
     if (!q["method"].is_string()) throw QueryError("method: expected a string");
     r.method = q["method"].get<std::string>();
+  }
+  if (q.contains("tol")) {
+    try {
+      r.method = haze::methods::with_tolerance(r.method, number(q["tol"], "tol"));
+    } catch (const std::invalid_argument& e) {
+      throw QueryError(std::string("tol: ") + e.what());
+    }
   }
   if (q.contains("id")) r.id = q["id"];
   return r;

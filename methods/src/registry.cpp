@@ -65,6 +65,9 @@ std::unique_ptr<airlight::SegmentMethod> make_method(std::string_view name) {
       {"mc-distance", NumericalKind::mc_distance},
       {"mc-mis", NumericalKind::mc_mis},
   };
+  if (name == "graded" || name == "gk")
+    throw std::invalid_argument("method '" + std::string(name) + "' needs a tolerance: '" + std::string(name) +
+                                ":1e-6', or a tolerance beside it (haze airlight's \"tol\", haze render's --tolerance)");
   const auto colon = name.find(':');
   if (colon != std::string_view::npos) {
     const std::string_view family = name.substr(0, colon), param = name.substr(colon + 1);
@@ -92,6 +95,29 @@ std::unique_ptr<airlight::SegmentMethod> make_method(std::string_view name) {
   }
   throw std::invalid_argument("unknown method '" + std::string(name) + "' (expected one of: " + std::string(kNames) +
                               ")");
+}
+
+std::string with_tolerance(std::string_view method, double tol) {
+  if (!(tol >= 1e-14 && tol <= 0.1)) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "tol must be a number in [1e-14, 0.1], got %g", tol);
+    throw std::invalid_argument(buf);
+  }
+  const std::string name(method);
+  if (method == "closed-form") return name;
+  if (method == "graded" || method == "gk") {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%s:%.17g", name.c_str(), tol);
+    return buf;
+  }
+  const std::string_view family = method.substr(0, method.find(':'));
+  if (family == "graded" || family == "gk" || family == "graded-m")
+    throw std::invalid_argument("method '" + name + "' names its tolerance already; give '" + std::string(family) +
+                                "' with a tolerance, or the method alone");
+  make_method(method);  // an unknown name gets the list of names
+  throw std::invalid_argument("method '" + name +
+                              "' takes no tolerance (its accuracy is what its count buys); "
+                              "closed-form, graded and gk take one");
 }
 
 std::unique_ptr<airlight::PiecewiseMethod> make_piecewise_method(std::string_view name) {
