@@ -231,6 +231,19 @@ class QuadratureMethod : public airlight::SegmentMethod {
     m_phase = &phase;
     m_dist = &distribution;
     m_order = phase.order() + distribution.order();
+    if (m_kind == QuadratureKind::adaptive_kronrod) {
+      // max|Φ|·max|D| for the bound B of the stopping rule: recomputed only when the
+      // polynomials change (max_abs costs ~0.15 ms at order 100; a renderer's light and medium,
+      // a study's repetitions, keep theirs).
+      if (phase.legendre() != m_phase_key) {
+        m_phase_key = phase.legendre();
+        m_phase_max = phase.max_abs();
+      }
+      if (distribution.legendre() != m_dist_key) {
+        m_dist_key = distribution.legendre();
+        m_dist_max = distribution.max_abs();
+      }
+    }
   }
 
   double evaluate(double sigma_t, double t0, double t1) override {
@@ -391,7 +404,7 @@ class QuadratureMethod : public airlight::SegmentMethod {
   // QUADPACK's error estimate resasc · min(1, (200 |K - G| / resasc)^{3/2}).
   struct KPanel {
     Panel p;
-    double value = 0, error = 0, abs_value = 0;
+    double value = 0, error = 0, weight = 0;  // weight: Σ w_i, the panel's isotropic integral
   };
   KPanel kronrod(const Segment& sg, const Panel& p) {
     m_nodes.clear();
@@ -419,7 +432,11 @@ class QuadratureMethod : public airlight::SegmentMethod {
     const double diff = std::abs(k15 - g7);
     double err = diff;
     if (resasc > 0 && diff > 0) err = resasc * std::min(1.0, std::pow(200 * diff / resasc, 1.5));
-    return {p, k15, err, abs_sum};
+    // QUADPACK's floor for rounding: 50 ulps of Σ|w f|.
+    err = std::max(err, 50 * std::numeric_limits<double>::epsilon() * abs_sum);
+    double weight = 0;
+    for (std::size_t i = 0; i < m_nodes.size(); ++i) weight += m_nodes.w[i];
+    return {p, k15, err, weight};
   }
 
   double adaptive(const Segment& sg) {
@@ -428,16 +445,18 @@ class QuadratureMethod : public airlight::SegmentMethod {
     m_work.clear();
     for (int k = 0; k < np; ++k) m_work.push_back(kronrod(sg, p[k]));
     constexpr int kMaxPanels = 500;
+    const double max_product = m_phase_max * m_dist_max;
     for (;;) {
-      double value = 0, error = 0, abs_value = 0;
+      double value = 0, error = 0, isotropic = 0;
       std::size_t worst = 0;
       for (std::size_t i = 0; i < m_work.size(); ++i) {
         value += m_work[i].value;
         error += m_work[i].error;
-        abs_value += m_work[i].abs_value;
+        isotropic += m_work[i].weight;
         if (m_work[i].error > m_work[worst].error) worst = i;
       }
-      if (error <= m_tol * (std::abs(value) + 1e-3 * abs_value) || m_work.size() >= kMaxPanels ||
+      // The mixed error's own scale: |A| + 1e-3 B, B = (isotropic integral) max|Φ| max|D|.
+      if (error <= m_tol * (std::abs(value) + 1e-3 * isotropic * max_product) || m_work.size() >= kMaxPanels ||
           !std::isfinite(error))
         return value;
       const Panel q = m_work[worst].p;
@@ -459,6 +478,8 @@ class QuadratureMethod : public airlight::SegmentMethod {
   Nodes m_nodes;
   std::vector<double> m_x, m_phi, m_d, m_b1, m_b2, m_f_at;
   std::vector<KPanel> m_work;
+  std::vector<double> m_phase_key, m_dist_key;  // the polynomials m_phase_max, m_dist_max belong to
+  double m_phase_max = 0, m_dist_max = 0;
 };
 
 }  // namespace

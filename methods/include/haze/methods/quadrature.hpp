@@ -25,13 +25,15 @@
 // `graded:TOL` sizes each panel a priori: n = ⌈m(TOL) · (1 + 0.35 N Δθ + 0.25 τ + ℓ)⌉ nodes,
 // N the total order, Δθ the panel's angle, τ its optical depth, ℓ its ln-v length (ρ panels),
 // and m(TOL) a multiplier per tolerance and panel kind, calibrated on random segments that are not the
-// test tables (tools/calibrate_graded, docs/study/README.md). No error estimate: it trusts
+// test tables (tools/calibrate_graded.py, docs/study/README.md). No error estimate: it trusts
 // the model, as a renderer's fixed rule would.
 //
 // `gk:TOL` is adaptive Gauss–Kronrod (7/15 points) on the same initial panels (the thick far
-// panel in s on a finite range): QUADPACK's error estimate per panel, the panel with the
-// largest estimate bisected until the sum meets TOL · (|A| + 1e-3 ∫|f|) — ∫|f| ≤ B, so this is
-// at least as strict as the mixed error — or 500 panels have been used.
+// panel in s on a finite range): QUADPACK's error estimate per panel (with its rounding floor,
+// 50 ulps of Σ|w f|), the panel with the largest estimate bisected until the sum meets the
+// mixed error's own scale, TOL · (|A| + 1e-3 B) with B = (isotropic integral, the sum of the
+// weights) · max|Φ| · max|D|, or 500 panels have been used. max|Φ| and max|D| are computed
+// when prepare() sees new polynomials and kept while they stay the same.
 //
 // Neither throws or returns NaN/Inf for valid input; t1 ≤ t0 gives 0.
 #include <memory>
