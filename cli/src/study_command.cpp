@@ -7,7 +7,8 @@
 // For each method and each value of its parameter (a family name such as "gauss" sweeps its
 // default counts; "gauss:24" is one setting), every row of the table is evaluated once for
 // its value and then timed: prepare + evaluate repeated until at least --min-ns (default
-// 20 µs) have elapsed, in the same run for every method, on one thread. The value is
+// 20 µs) have elapsed, the fastest of three such timings, in the same run for every method, on
+// one thread. The value is
 // L = σs·I·A; the mixed error (conventions §3) is |L - L_ref| / (|L_ref| + 1e-3·B) with the
 // table's L_ref and B (references are read, never recomputed). Rows are flagged nan, inf,
 // negative (L < -1e-12·B where L_ref ≥ 0) or ok. Rows a method does not model
@@ -187,19 +188,24 @@ Result measure(al::SegmentMethod& method, const Row& r, double min_ns) {
   res.value = r.sigma_s * r.intensity * method.evaluate(sigma_t, r.t0, r.t1);
   res.error = mixed_error(res.value, r);
   res.flag = flag_of(res.value, r);
-  // Timing: prepare + evaluate, repeated (doubling the count) to at least min_ns.
+  // Timing: prepare + evaluate, repeated (doubling the count) to at least min_ns; then that
+  // count twice more, and the fastest of the three is kept (a shared machine's preemptions
+  // only ever add time, and one of them in a 20 µs window would multiply a row's cost).
   long reps = 1;
-  for (;;) {
+  auto timed = [&](long n) {
     const auto start = clock::now();
     double sum = 0;
-    for (long i = 0; i < reps; ++i) {
+    for (long i = 0; i < n; ++i) {
       method.prepare(r.geometry, r.phase, r.distribution);
       sum += method.evaluate(sigma_t, r.t0, r.t1);
     }
-    const double ns = std::chrono::duration<double, std::nano>(clock::now() - start).count();
     checksum += sum;
+    return std::chrono::duration<double, std::nano>(clock::now() - start).count();
+  };
+  for (;;) {
+    const double ns = timed(reps);
     if (ns >= min_ns || reps >= (1L << 30)) {
-      res.ns = ns / reps;
+      res.ns = std::min({ns, timed(reps), timed(reps)}) / reps;
       break;
     }
     reps = ns > 0 ? std::max(reps * 2, static_cast<long>(reps * 1.2 * min_ns / ns)) : reps * 16;
