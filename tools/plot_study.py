@@ -42,8 +42,8 @@ TYPICAL = {  # method -> the settings shown in the stability maps and the failur
     "mc-mis": ["1024"],
     "sun2005": ["512"],
     "taylor": ["4", "6"],
-    "graded": ["1e-06"],
-    "gk": ["1e-06"],
+    "graded": ["1e-6"],
+    "gk": ["1e-6"],
 }
 # A method that ran on fewer than this fraction of a mode's rows (sun2005: isotropic rows only;
 # paper: total order <= its cap) is left out of that mode's chart; above it, the legend says
@@ -123,7 +123,7 @@ def pareto(rows, out):
     sizes = mode_sizes(rows)
     table = {}
     for mode in MODES:
-        fig, axes = plt.subplots(1, 2, figsize=(13, 5.2), sharex=True, layout="constrained")
+        fig, axes = plt.subplots(1, 2, figsize=(14.5, 5.2), sharex=True, layout="constrained")
         n_rows = sizes.get(mode, 0)
         left_out = []
         for m in methods:
@@ -165,7 +165,7 @@ def pareto(rows, out):
             ax.set_title(f"{mode}: {key} mixed error ({n_rows} segments)" if n_rows else f"{mode}: no rows")
             ax.grid(True, which="major", alpha=0.3)
         if n_rows:
-            axes[0].legend(fontsize=8, loc="lower left")
+            axes[1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
         if left_out:
             fig.text(0.5, -0.02, "not shown (too few rows of this mode): " + ", ".join(left_out),
                      ha="center", fontsize=8)
