@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "haze/methods/registry.hpp"
 #include "haze/renderer/image_io.hpp"
 #include "haze/renderer/partial.hpp"
 #include "haze/renderer/image_plugin.hpp"
@@ -27,6 +28,7 @@ struct Options {
   std::string scene;
   std::vector<std::string> outputs;
   std::string method = "closed-form";
+  double tolerance = 0;  // --tolerance; 0: none given
   std::string shadows{haze::shadows::default_shadow_method};
   int spp = 1;
   std::uint64_t seed = 0;
@@ -103,7 +105,22 @@ class ProgressBar {
   std::chrono::steady_clock::time_point m_start, m_last{};
 };
 
-int run(const Options& o) {
+int run(Options o) {
+  if (o.tolerance != 0) {
+    // The method at that mixed error (graded:TOL, gk:TOL; the closed form is always at full
+    // precision): the EXR's haze:method then names the tolerance it ran at.
+    if (o.method == "mc") {
+      std::fprintf(stderr, "haze render: error: --tolerance: the Monte Carlo reference takes no tolerance "
+                           "(its error is its standard error: raise --spp)\n");
+      return haze::cli::exit_usage;
+    }
+    try {
+      o.method = haze::methods::with_tolerance(o.method, o.tolerance);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "haze render: error: --tolerance: %s\n", e.what());
+      return haze::cli::exit_usage;
+    }
+  }
   hr::RenderOptions opt;
   opt.method = o.method;
   opt.shadows = o.shadows;
@@ -239,9 +256,12 @@ haze::cli::Registration reg{
           ->required()
           ->allow_extra_args(false);
       sub.add_option("--method", o->method,
-                     "Segment integral as in haze airlight (closed-form, paper, gauss:N, raymarch:N, "
-                     "raymarch-angle:N, ...) or mc (Monte Carlo reference with shadow rays)")
+                     "Segment integral as in haze airlight (closed-form, graded:TOL, gk:TOL, paper, gauss:N, "
+                     "raymarch:N, raymarch-angle:N, ...) or mc (Monte Carlo reference with shadow rays)")
           ->capture_default_str();
+      sub.add_option("--tolerance", o->tolerance,
+                     "Requested mixed error of every segment integral, in [1e-14, 0.1], for a method that "
+                     "takes one (--method graded or gk; closed-form accepts it and stays at full precision)");
       sub.add_option("--shadows", o->shadows,
                      "Volumetric shadows: exact (shadow volumes: exact lit intervals), sampled:N (N shadow "
                      "rays per ray and light, refined by bisection) or none")
