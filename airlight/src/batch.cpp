@@ -28,7 +28,7 @@
 //              polynomials; atan2 for the first quadrant as atan of the smaller over the larger.
 //              The Taylor region's term count is each lane's own (as the scalar's).
 // No differences from the scalar path: it uses these elementary functions (one lane of the
-// same Highway routines, expint_detail.hpp), writes complex products, |w|² and 1/w out as
+// same Highway routines, batch_lanes.cpp), writes complex products, |w|² and 1/w out as
 // here, takes sqrt(u² + 1) where this takes it, and on Olver's route runs the same adjoint
 // (y during the elimination, z back from K, the blocked sums of moments.cpp block_sums). The
 // library is compiled with -ffp-contract=off, so the only fused multiply-adds are the explicit
@@ -835,16 +835,6 @@ void ClosedFormBatch(const BatchRay& ray, const double* HWY_RESTRICT sigma_t, co
 
 std::size_t BatchLanes() { return hn::Lanes(D()); }
 
-// One lane of the kernels' elementary functions, for the scalar path (expint_detail.hpp):
-// the same Highway routines on a one-lane vector of the same target, so both paths round
-// alike (each operation is lane-wise, so lane i of a wide vector gets the same bits).
-using D1 = hn::CappedTag<double, 1>;
-double LaneExp(double x) { return hn::GetLane(hn::Exp(D1(), hn::Set(D1(), x))); }
-double LaneLog(double x) { return hn::GetLane(hn::Log(D1(), hn::Set(D1(), x))); }
-double LaneAtan(double x) { return hn::GetLane(hn::Atan(D1(), hn::Set(D1(), x))); }
-double LaneSin(double x) { return hn::GetLane(hn::Sin(D1(), hn::Set(D1(), x))); }
-double LaneCos(double x) { return hn::GetLane(hn::Cos(D1(), hn::Set(D1(), x))); }
-
 }  // namespace haze::airlight::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -854,19 +844,6 @@ namespace haze::airlight {
 HWY_EXPORT(ClosedFormBatch);
 HWY_EXPORT(E1ScaledBatch);
 HWY_EXPORT(BatchLanes);
-HWY_EXPORT(LaneExp);
-HWY_EXPORT(LaneLog);
-HWY_EXPORT(LaneAtan);
-HWY_EXPORT(LaneSin);
-HWY_EXPORT(LaneCos);
-
-namespace detail {
-double lane_exp(double x) { return HWY_DYNAMIC_DISPATCH(LaneExp)(x); }
-double lane_log(double x) { return HWY_DYNAMIC_DISPATCH(LaneLog)(x); }
-double lane_atan(double x) { return HWY_DYNAMIC_DISPATCH(LaneAtan)(x); }
-double lane_sin(double x) { return HWY_DYNAMIC_DISPATCH(LaneSin)(x); }
-double lane_cos(double x) { return HWY_DYNAMIC_DISPATCH(LaneCos)(x); }
-}  // namespace detail
 
 void closed_form_batch(const BatchRay& ray, const double* sigma_t, const double* t0, const double* t1,
                        std::size_t count, double* out, unsigned char* scalar, BatchScratch& scratch) {

@@ -9,8 +9,8 @@
 
 namespace haze::airlight::detail {
 
-// The elementary functions of the batched kernels on one lane (batch.cpp: Highway's exp, log,
-// atan, sin and cos, ≤ 1-4 ulp, on the best target this CPU supports). The scalar closed form
+// The elementary functions of the batched kernels on one lane (batch_lanes.cpp: Highway's exp,
+// log, atan, sin and cos, ≤ 1-4 ulp, on the best target this CPU supports). The scalar closed form
 // uses them wherever the kernels do, so that the two paths round alike: the recurrences and
 // the final sum amplify a one-ulp difference of their inputs up to ~1e3-fold.
 double lane_exp(double x);
