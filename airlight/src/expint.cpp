@@ -6,10 +6,11 @@
 //
 // expint_e1_scaled(z), Re z ≥ 0, z ≠ 0
 //   Within 1e-100 ≤ |z| ≤ 1e100 each region below runs operation for operation as the
-//   batched kernels (batch.cpp) run it: their exp, log, atan, sin and cos (Highway's, on one
-//   lane; expint_detail.hpp), |z|² and 1/w written out, 1/k multiplied, the series' stopping
-//   test after every second term, the Taylor node rounded half to even and each argument's own
-//   term count, so that the scalar and batched closed forms give the same bits.
+//   batched kernels (expint_batch-inl.h) run it: their exp, log, atan, sin and cos
+//   (Highway's, on one lane; expint_detail.hpp), |z|² and 1/w written out, 1/k multiplied, the
+//   series' stopping test after every second term, the Taylor node rounded half to even and
+//   each argument's own term count, so that the scalar and batched closed forms give the same
+//   bits.
 //   |z| < 1, or |z| + Re z < 1.8 (near the negative imaginary axis, where the fraction is
 //             slowest): e^z · (power series of E_1, DLMF 6.6.2). The series' terms sum in magnitude to
 //             about e^{|z|}/|z| against |E_1| ≈ e^{-Re z}/|z|: the cancellation e^{|z|+Re z}
@@ -119,8 +120,8 @@ using detail::cmul;
 using detail::norm2;
 using detail::recip_plain;
 
-// e^z E_1(z) through the power series, as batch.cpp's E1Series (the kernels' elementary
-// functions, 1/k multiplied, the stopping test after every second term).
+// e^z E_1(z) through the power series, as expint_batch-inl.h's E1Series (the kernels'
+// elementary functions, 1/k multiplied, the stopping test after every second term).
 complex e1_series_scaled(complex z) {
   const double r = std::sqrt(norm2(z));
   const double arg = std::copysign(detail::lane_atan2_first_quadrant(std::abs(z.imag()), z.real()), z.imag());
@@ -176,8 +177,9 @@ complex e1_scaled_cf(complex z) {
   return reciprocal(t);
 }
 
-// The same fraction as batch.cpp's E1Fraction (1/t as conj(t)/|t|² within the fraction, for
-// 5.8 < |z| ≤ 1e100; Smith's reciprocal for the last step, whose rounding is not damped).
+// The same fraction as expint_batch-inl.h's E1Fraction (1/t as conj(t)/|t|² within the
+// fraction, for 5.8 < |z| ≤ 1e100; Smith's reciprocal for the last step, whose rounding is not
+// damped).
 complex e1_scaled_cf_plain(complex z) {
   const int terms = e1_cf_terms(z);
   complex t(z.real() + static_cast<double>(1 + 2 * terms), z.imag());
@@ -289,7 +291,7 @@ const E1TaylorGrid& e1_taylor_grid() {
 }
 
 // The node nearest to z (rounded half to even, as the kernels' Round) and the term count of
-// its own ρ (detail::e1_taylor_term_count), as batch.cpp's E1Taylor.
+// its own ρ (detail::e1_taylor_term_count), as expint_batch-inl.h's E1Taylor.
 complex e1_scaled_taylor(complex z) {
   const auto& g = e1_taylor_grid();
   const int half = (E1TaylorGrid::ny - 1) / 2;

@@ -77,8 +77,8 @@ inline constexpr double kOlverLevelSensitivity2[kOlverLevels] = {1e-2 * 1e-2, 1e
 inline constexpr double kOlverLevelSeriesTolerance[kOlverLevels - 1] = {1e-15, 1e-13, 1e-11};
 // a·b + c rounded twice (the kernels' MulAddRounded; no fused multiply-add in either path).
 inline double mul_add_rounded(double a, double b, double c) { return a * b + c; }
-// Complex arithmetic written out, operation for operation as batch.cpp's CMul, CNorm and
-// CRecip (std::norm is |z|² through hypot, and std::complex's product may call __muldc3).
+// Complex arithmetic written out, operation for operation as batch_complex-inl.h's CMul, CNorm
+// and CRecip (std::norm is |z|² through hypot, and std::complex's product may call __muldc3).
 inline std::complex<double> cmul(std::complex<double> a, std::complex<double> b) {
   return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
 }
