@@ -3,8 +3,9 @@
 // (expint_detail.hpp: cmul, norm2, recip_plain, mul_add_rounded, lane_atan2_first_quadrant),
 // and the vector types of the kernels.
 //
-// Per-target code for Highway's foreach_target: included (with expint_batch-inl.h) by
-// batch.cpp, the one file compiled once per target, after hwy/highway.h. The include guard toggles with HWY_TARGET_TOGGLE, as in Highway's own -inl.h
+// Per-target code for Highway's foreach_target: included (with expint_batch-inl.h and
+// moments_batch-inl.h) by batch.cpp, the one file compiled once per target, after
+// hwy/highway.h. The include guard toggles with HWY_TARGET_TOGGLE, as in Highway's own -inl.h
 // headers, so each target's pass sees this code once.
 #include <cstddef>
 #include <numbers>

@@ -1,6 +1,7 @@
 #pragma once
-// Internals of expint.cpp shared with the batched (SIMD) evaluation in batch.cpp, so that both
-// paths use the same Taylor nodes and the same continued-fraction lengths.
+// Internals of expint.cpp and moments.cpp shared with the batched (SIMD) evaluation
+// (expint_batch-inl.h, moments_batch-inl.h), so that both paths use the same Taylor nodes, the
+// same continued-fraction lengths and the same Olver levels.
 #include <algorithm>
 #include <cmath>
 #include <complex>

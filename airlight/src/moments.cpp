@@ -115,7 +115,7 @@ void moments_zero_extinction(const SegmentEnds& s, const End& a, std::span<cplx>
 }
 
 // sin x and cos x for |x| ≤ 0.1 by their Taylor polynomials through x^11 and x^10 (exact to
-// < 1e-18 relative there), each step rounded as batch.cpp's short-interval route.
+// < 1e-18 relative there), each step rounded as moments_batch-inl.h's ShortIntervalSum.
 inline void sin_cos_small(double x, double& sn, double& cs) {
   using detail::mul_add_rounded;
   const double x2 = x * x;
@@ -358,7 +358,7 @@ inline cplx power_double(cplx x, std::size_t p) {
 // j (SIMD lanes, simd.hpp; fused multiply-adds where the target has them), then the outer
 // Horner in X (J steps, rounded twice per step), so a chain of roundings is B + J long
 // instead of K and the latency chain J instead of K. The batched kernels run the same
-// operations on each lane (batch.cpp, the Olver lanes), so both paths give the same bits.
+// operations on each lane (moments_batch-inl.h BlockSums), so both paths give the same bits.
 void block_sums(std::size_t J, const std::vector<double>& wr, const std::vector<double>& wi, cplx xa, cplx xb,
                 std::vector<double>& scratch, cplx& pa, cplx& pb) {
   const std::size_t B = detail::kAdjointBlock;

@@ -1,5 +1,5 @@
 #pragma once
-// Gauss–Legendre rules: the closed form's short-interval rule (moments.cpp, batch.cpp), the
+// Gauss–Legendre rules: the closed form's short-interval rule (moments.cpp, moments_batch-inl.h), the
 // fitter's projections and the numerical competitors all take their nodes from here.
 #include <vector>
 
