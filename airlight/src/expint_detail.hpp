@@ -1,6 +1,7 @@
 #pragma once
-// Internals of expint.cpp shared with the batched (SIMD) evaluation in batch.cpp, so that both
-// paths use the same Taylor nodes and the same continued-fraction lengths.
+// Internals of expint.cpp and moments.cpp shared with the batched (SIMD) evaluation
+// (expint_batch-inl.h, moments_batch-inl.h), so that both paths use the same Taylor nodes, the
+// same continued-fraction lengths and the same Olver levels.
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -9,8 +10,8 @@
 
 namespace haze::airlight::detail {
 
-// The elementary functions of the batched kernels on one lane (batch.cpp: Highway's exp, log,
-// atan, sin and cos, ≤ 1-4 ulp, on the best target this CPU supports). The scalar closed form
+// The elementary functions of the batched kernels on one lane (batch_lanes.cpp: Highway's exp,
+// log, atan, sin and cos, ≤ 1-4 ulp, on the best target this CPU supports). The scalar closed form
 // uses them wherever the kernels do, so that the two paths round alike: the recurrences and
 // the final sum amplify a one-ulp difference of their inputs up to ~1e3-fold.
 double lane_exp(double x);
@@ -77,8 +78,8 @@ inline constexpr double kOlverLevelSensitivity2[kOlverLevels] = {1e-2 * 1e-2, 1e
 inline constexpr double kOlverLevelSeriesTolerance[kOlverLevels - 1] = {1e-15, 1e-13, 1e-11};
 // a·b + c rounded twice (the kernels' MulAddRounded; no fused multiply-add in either path).
 inline double mul_add_rounded(double a, double b, double c) { return a * b + c; }
-// Complex arithmetic written out, operation for operation as batch.cpp's CMul, CNorm and
-// CRecip (std::norm is |z|² through hypot, and std::complex's product may call __muldc3).
+// Complex arithmetic written out, operation for operation as batch_complex-inl.h's CMul, CNorm
+// and CRecip (std::norm is |z|² through hypot, and std::complex's product may call __muldc3).
 inline std::complex<double> cmul(std::complex<double> a, std::complex<double> b) {
   return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
 }
