@@ -155,7 +155,7 @@ struct Segment {
 
 // φ - φ_a at v = v_a + dv: atan(dv / (1 + v_a (v_a + dv))) (no difference of two arctangents).
 double phi_offset(const Segment& sg, double dv) {
-  if (std::isinf(dv)) return M_PI / 2 - sg.phi_a;
+  if (std::isinf(dv)) return std::atan2(1.0, sg.va);  // π/2 - φ_a, without cancellation
   return std::atan2(dv, 1 + sg.va * (sg.va + dv));
 }
 

@@ -324,9 +324,13 @@ struct Stats {
   std::vector<std::string> failed;
 };
 
-void run(const Pools& pools, std::uint64_t seed, long n, Stats& st) {
+// Runs n random queries through `method_name` (through the piecewise splitter, as haze airlight
+// does). `lower` and `upper` are the margins: L ≥ -lower·B (Φ, D ≥ 0) and L ≤ (1 + upper)·B.
+void run(const Pools& pools, std::uint64_t seed, long n, Stats& st, const std::string& method_name = "closed-form",
+         double lower = 1e-12, double upper = 1e-9) {
   Rng rng(seed);
-  al::PiecewiseMethod method;
+  auto owned = haze::methods::make_piecewise_method(method_name);
+  al::PiecewiseMethod& method = *owned;
   for (long i = 0; i < n; ++i) {
     const Query q = random_query(rng, pools);
     const auto start = std::chrono::steady_clock::now();
@@ -348,7 +352,7 @@ void run(const Pools& pools, std::uint64_t seed, long n, Stats& st) {
     constexpr double floor = 1e-300;
     if (ok) {
       st.zero_bound += B == 0;
-      ok = L <= (1 + 1e-9) * B + floor && L >= (nonneg ? -1e-12 * B : -(1 + 1e-9) * B) - floor;
+      ok = L <= (1 + upper) * B + floor && L >= (nonneg ? -lower * B : -(1 + upper) * B) - floor;
     }
     if (ok && B > floor) {
       const double r = L / B;
@@ -374,7 +378,7 @@ TEST(Property, MillionRandomSegmentsAreFiniteAndWithinTheBound) {
   Stats parts[threads];
   std::vector<std::thread> workers;
   for (int t = 0; t < threads; ++t)
-    workers.emplace_back(run, std::cref(pools), 977 + t, total / threads, std::ref(parts[t]));
+    workers.emplace_back([&, t] { run(pools, 977 + t, total / threads, parts[t]); });
   for (auto& w : workers) w.join();
   Stats st;
   for (const Stats& p : parts) {
@@ -401,6 +405,42 @@ TEST(Property, MillionRandomSegmentsAreFiniteAndWithinTheBound) {
   EXPECT_EQ(st.max_order_side, 1024);
   EXPECT_EQ(st.failures, 0);
   for (const auto& f : st.failed) ADD_FAILURE() << f;
+}
+
+// The same property for the quadratures at a requested tolerance, on 2·10⁵ (graded) and 10⁵ (gk)
+// queries of the same
+// domain (orders to 1024, σt = 0 to H = 1e4, rays through the light, zero-length segments):
+// finite always, and where mixed error ≤ TOL holds (L_true ∈ [0, B]) also
+// -TOL·1e-3·B ≤ L ≤ (1 + 1.001·TOL)·B. The quadratures are calibrated and tested to total order
+// 128 (tests/airlight/test_segments.cpp); above it this checks that they stay finite and
+// bounded, not that they meet TOL. It found π/2 - atan(v_a) formed by subtraction for rays
+// through the light (v_a ~ 1e13) on infinite segments without extinction: L/B = 1 + 8e-5.
+TEST(Property, QuadraturesAreFiniteAndWithinTheirToleranceOfTheBound) {
+  const Pools pools = make_pools();
+  const char* env = std::getenv("HAZE_PROPERTY_QUERIES");
+  const long total = env ? std::atol(env) / 5 : 200'000;
+  for (const char* name : {"graded:1e-6", "gk:1e-6"}) {
+    constexpr double tol = 1e-6;
+    const long n = std::string(name) == "gk:1e-6" ? total / 2 : total;  // gk's estimate costs ~5× graded
+    constexpr int threads = 2;
+    Stats parts[threads];
+    std::vector<std::thread> workers;
+    for (int t = 0; t < threads; ++t)
+      workers.emplace_back([&, t] { run(pools, 1977 + t, n / threads, parts[t], name, tol * 1e-3, 1.001 * tol); });
+    for (auto& w : workers) w.join();
+    long count = 0, failures = 0;
+    double worst_negative = 0, seconds = 0;
+    for (const Stats& p : parts) {
+      count += p.count, failures += p.failures;
+      worst_negative = std::min(worst_negative, p.worst_negative);
+      for (double s : p.seconds_by_order) seconds += s;
+      for (const auto& f : p.failed) ADD_FAILURE() << name << ": " << f;
+    }
+    std::printf("  %s: %ld queries in %.1f s, %ld outside the bounds, most negative L/B (Φ, D ≥ 0) %.3g\n", name,
+                count, seconds, failures, worst_negative);
+    EXPECT_EQ(count, n / threads * threads);
+    EXPECT_EQ(failures, 0) << name;
+  }
 }
 
 // Three queries the property test found (before the far-tail route of moments.cpp: mixed
