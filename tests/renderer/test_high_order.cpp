@@ -9,19 +9,15 @@
 // prepare() gives mixed errors of 2.7e-4 (plain spot) and 4.7e-4 (one-sided spot).
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <limits>
+#include <algorithm>
 #include <string>
 
-#include "haze/airlight/geometry.hpp"
-#include "haze/airlight/method.hpp"
 #include "haze/renderer/render.hpp"
+#include "medium_pixels.hpp"
 
 namespace {
 
 using namespace haze::renderer;
-
-constexpr double inf = std::numeric_limits<double>::infinity();
 
 std::string scene_text(const std::string& distribution) {
   return R"(
@@ -54,26 +50,15 @@ TEST(HighOrder, ClosedFormRenderMatchesGaussQuadratureAtTotalOrder20) {
     opt.method = "gauss:1024";
     const Frame gauss = render(scene, opt);
     ASSERT_EQ(closed.channels, gauss.channels);
-    // B of conventions §3 per pixel and channel: σs·I·∫ e^{-σt(t+d)}/d² dt · max|Φ| · max|D|
-    // over the whole ray (no surfaces: every ray escapes).
-    const Integrator integ(scene, "closed-form", "none");
-    const double max_phase = scene.medium.phase.max_abs(), max_d = light.distribution.max_abs();
-    const Rgb sigma_t = scene.medium.sigma_t();
-    double worst = 0, brightest = 0;
+    double brightest = 0;
     for (int y = 0; y < 16; ++y)
-      for (int x = 0; x < 24; ++x) {
-        const auto ray = integ.camera_ray(x + 0.5, y + 0.5);
-        const auto g = haze::airlight::ray_light_geometry(ray.origin, ray.dir, light.position, light.axis);
+      for (int x = 0; x < 24; ++x)
         for (int c = 0; c < 3; ++c) {
-          const double b = scene.medium.sigma_s[c] * light.intensity[c] *
-                           haze::airlight::segment_bound(g, sigma_t[c], 0, inf, max_phase, max_d);
-          const double a = closed.at(x, y, 3 + c), ref = gauss.at(x, y, 3 + c);
-          ASSERT_GT(ref, 0) << x << "," << y;
-          ASSERT_EQ(closed.at(x, y, c), a);  // all of it is medium radiance
-          worst = std::max(worst, std::abs(a - ref) / (std::abs(ref) + 1e-3 * b));
-          brightest = std::max(brightest, ref);
+          ASSERT_GT(gauss.at(x, y, 3 + c), 0) << x << "," << y;
+          ASSERT_EQ(closed.at(x, y, c), closed.at(x, y, 3 + c));  // all of it is medium radiance
+          brightest = std::max(brightest, static_cast<double>(gauss.at(x, y, 3 + c)));
         }
-      }
+    const double worst = haze::test::worst_medium_mixed_error(scene, closed, gauss);
     // float pixels: ~6e-8 relative rounding on each side.
     EXPECT_LT(worst, 1e-6) << distribution << " (brightest pixel " << brightest << ")";
   }

@@ -11,18 +11,14 @@
 
 #include "haze/renderer/compare.hpp"
 #include "haze/renderer/image_io.hpp"
+#include "../support/haze_process.hpp"
 
 namespace {
 
 using namespace haze::renderer;
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using haze::test::fresh_dir;  // per process: ctest runs these tests in parallel
 
 Frame small_frame() {
   Frame f;
@@ -90,20 +86,8 @@ TEST(ImageIo, FailedWriteKeepsTheTargetAndLeavesNoTemporaryFile) {
   fs::remove_all(d);
 }
 
-struct RunResult {
-  int status;
-  std::string out;
-};
-
-RunResult run(const std::string& args) {
-  const std::string cmd = std::string(HAZE_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using haze::test::RunResult;
+const auto run = haze::test::run_haze;
 
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -11,19 +11,14 @@
 #include "haze/renderer/image_io.hpp"
 #include "haze/renderer/partial.hpp"
 #include "haze/renderer/render.hpp"
+#include "../support/haze_process.hpp"
 
 namespace {
 
 using namespace haze::renderer;
 namespace fs = std::filesystem;
 
-// A fresh directory of this process (other test runs may use the same names at the same time).
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using haze::test::fresh_dir;
 
 // 72×40: 5×3 tiles, the last column and row of tiles partial (8 wide, 8 high).
 const char* scene_text = R"([camera]

@@ -22,6 +22,7 @@
 
 #include "haze/airlight/vec3.hpp"
 #include "haze/renderer/image_io.hpp"
+#include "../support/haze_process.hpp"
 
 namespace {
 
@@ -29,21 +30,13 @@ using namespace haze::renderer;
 using haze::airlight::Vec3;
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using haze::test::fresh_dir;
 
 // Runs `haze ARGS` and returns its exit code; stdout and stderr into *out.
 int run(const std::string& args, std::string* out) {
-  const std::string cmd = std::string(HAZE_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out->append(buf.data(), n);
-  const int status = pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const haze::test::RunResult r = haze::test::run_haze(args);
+  *out += r.out;
+  return r.status;
 }
 
 // Camera (eye, look_at, up = +y, vfov), the occluder (the square |x|, |z| ≤ 1 at y = 3) and
