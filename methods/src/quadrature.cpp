@@ -2,21 +2,22 @@
 //
 // Variables. u = (t - x_h)/h, v = u + √(1+u²) (formed as 1/(√(1+u²) - u) for u < 0, so it
 // keeps its relative precision toward the light's far side), φ = atan v, θ = 2φ - π/2. From v
-// alone, with w = min(v, 1/v):
-//   sin θ = ±(1 - w²)/(1 + w²) (the sign of v - 1),   cos θ = 2w/(1 + w²),
+// alone, with q = min(v, 1/v):
+//   sin θ = ±(1 - q²)/(1 + q²) (the sign of v - 1),   cos θ = 2q/(1 + q²),
 // both to a few ulps for every v in (0, ∞): no angle near ±π/2 is formed by subtraction.
-// The exponent's difference v - v_a is formed without cancellation in each panel's own
-// variable: in φ, tan φ - tan φ_a = sin(φ - φ_a)/(cos φ cos φ_a); in ρ = ln v, v_1 e^{ρ-ρ_1} -
-// v_a = (v_1 - v_a) + v_1 expm1(ρ - ρ_1); in s it is s/H plus the panel's start.
+// Every panel works in an offset from the segment's start (φ - φ_a, ρ - ln v_a, s = H(v - v_a)),
+// so that v - v_a in the exponent never cancels (quadrature_nodes.hpp: tan's addition formula
+// in φ, v_a expm1 in ρ), and the segment's own length v_b - v_a comes from t1 - t0 directly.
 // Jacobians: dθ = 2 dφ = cos θ dρ = 2/(H (1 + v²)) ds.
 #include "haze/methods/quadrature.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "haze/airlight/gauss_legendre.hpp"
@@ -45,11 +46,13 @@ struct Rule {
   std::vector<double> x, w;
 };
 
-// Gauss–Laguerre by Newton on L_n with the recurrence (k+1) L_{k+1} = (2k+1-x) L_k - k L_{k-1},
-// L_n'(x) = n (L_n - L_{n-1}) / x; starting points from the previous roots' spacing (Stroud &
-// Secrest's extrapolation). Weights w_i = 1 / (x_i L_n'(x_i)²). Checked in the tests against
-// ∫ s^k e^{-s} ds = k!.
-Rule gauss_laguerre_rule(int n) {
+}  // namespace
+
+// Newton with the recurrence (k+1) L_{k+1} = (2k+1-x) L_k - k L_{k-1} and L_n'(x) =
+// n (L_n - L_{n-1}) / x, each root started from the previous roots' spacing. Tested against
+// ∫ s^k e^{-s} ds = k! (tests/methods/test_quadrature.cpp).
+void gauss_laguerre_rule(int n, std::vector<double>& nodes, std::vector<double>& weights) {
+  n = std::max(n, 1);
   Rule r;
   r.x.assign(n, 0.0);
   r.w.assign(n, 0.0);
@@ -91,15 +94,18 @@ Rule gauss_laguerre_rule(int n) {
     r.x[i] = z;
     r.w[i] = 1.0 / (z * dl * dl);
   }
-  return r;
+  nodes = std::move(r.x);
+  weights = std::move(r.w);
 }
+
+namespace {
 
 struct Rules {
   std::array<Rule, kMaxNodes + 1> legendre, laguerre;
   Rules() {
     for (int n = 1; n <= kMaxNodes; ++n) {
       airlight::gauss_legendre_rule(n, legendre[n].x, legendre[n].w);
-      laguerre[n] = gauss_laguerre_rule(n);
+      gauss_laguerre_rule(n, laguerre[n].x, laguerre[n].w);
     }
   }
 };

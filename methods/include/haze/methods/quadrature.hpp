@@ -8,25 +8,30 @@
 //
 // with H = σt·h, v = tan θ + sec θ = tan φ, φ = π/4 + θ/2, d0 the distance from the segment
 // start to the light, so that the exponential is 1 at the start and decays along the segment.
-// The panels follow the integrand's two scales (our design after the description in the
-// issue "Speed against accuracy, honestly"):
-//  - the segment is cut where the extinction has fallen by the tolerance's share of the bound
-//    (at most 36 optical depths past the start: e^{-36} = 2e-16);
+// The panels follow the integrand's scales (our design after the description in the issue
+// "Speed against accuracy, honestly"):
+//  - the segment is cut where the extinction has fallen by the tolerance's share of the bound,
+//    τ = ln(1e3/TOL) + 1 optical depths past the start (at most 36: e^{-36} = 2e-16);
 //  - a near panel, Gauss–Legendre in φ, from v_a up to v = max(2, v_a) and at most two optical
 //    depths (the boundary layer of width 1/H at the start of a thick medium, and the light's
 //    closest approach where Φ·D turns fastest);
-//  - beyond it, where the rest of the integrand is smooth on the optical-depth scale (a thick
-//    medium), Gauss–Laguerre in s = H (v - v_1) when the segment runs past the cut, or
-//    Gauss–Legendre in s when it ends before; otherwise Gauss–Legendre in ρ = ln v, which
-//    absorbs the 1/d² tail of a thin medium (dθ = cos θ dρ).
-// Φ·D is evaluated at all nodes of a segment at once (one Clenshaw sweep per polynomial over
-// the node array).
+//  - a middle panel, Gauss–Legendre in ρ = ln v, which absorbs the 1/d² tail of a thin medium
+//    (dθ = cos θ dρ), up to v_2 = max(8/H, √(8N/H)), from where 2/(1+v²) and Φ·D change by at
+//    most a quarter of themselves per optical depth;
+//  - a far panel in optical depth s = H (v - v_a) beyond v_2: Gauss–Laguerre when the segment
+//    runs past the cut, Gauss–Legendre when it ends before.
+// Φ·D is evaluated at all nodes of a segment at once (one Clenshaw sweep per polynomial across
+// the nodes, airlight/simd.hpp), the node transforms in SIMD (src/quadrature_nodes.hpp).
 //
-// `graded:TOL` sizes each panel a priori: n = ⌈m(TOL) · (1 + 0.35 N Δθ + 0.25 τ + ℓ)⌉ nodes,
-// N the total order, Δθ the panel's angle, τ its optical depth, ℓ its ln-v length (ρ panels),
-// and m(TOL) a multiplier per tolerance and panel kind, calibrated on random segments that are not the
-// test tables (tools/calibrate_graded.py, docs/study/README.md). No error estimate: it trusts
-// the model, as a renderer's fixed rule would.
+// `graded:TOL` sizes each panel a priori: n = ⌈m · (b + 0.35 N Δθ + 0.25 τ + ℓ)⌉ nodes, N the
+// total order, Δθ the panel's angle (for a Laguerre panel, over its first 10 optical depths),
+// τ its optical depth where the rule does not absorb the exponential, ℓ its ln-v length (ρ
+// panels), b = 2, 1 and 2.5 for the near, middle and Laguerre panels (Laguerre's error falls
+// like e^{-2√(nD)} for a rest analytic within D of [0, ∞): more nodes per digit), and m a
+// multiplier per panel kind and tolerance, calibrated on 8000 random segments that are not the
+// test tables (tools/calibrate_graded.py, docs/study/README.md). A finite panel needing more
+// than 64 nodes is split into equal pieces. No error estimate: it trusts the model, as a
+// renderer's fixed rule would.
 //
 // `gk:TOL` is adaptive Gauss–Kronrod (7/15 points) on the same initial panels (the thick far
 // panel in s on a finite range): QUADPACK's error estimate per panel (with its rounding floor,
@@ -37,6 +42,7 @@
 //
 // Neither throws or returns NaN/Inf for valid input; t1 ≤ t0 gives 0.
 #include <memory>
+#include <vector>
 
 #include "haze/airlight/method.hpp"
 
@@ -55,6 +61,10 @@ struct GradedMultipliers {
 // The calibrated multipliers for a tolerance (linear in log10 tol between the calibrated
 // points 1e-12, 1e-9, 1e-6, 1e-3; clamped outside).
 GradedMultipliers graded_multipliers(double tol);
+
+// The n-point Gauss–Laguerre rule (weight e^{-s} on [0, ∞)), n ≥ 1: Newton on L_n from Stroud
+// and Secrest's starting points; weights 1/(x L_n'(x)²).
+void gauss_laguerre_rule(int n, std::vector<double>& nodes, std::vector<double>& weights);
 
 // `graded-m:M` or `graded-m:A/B/C`: the graded rule with the multipliers as given (each in
 // [0.1, 20]; for calibration and for studies of the node-count model). Its extinction cut is
