@@ -5,7 +5,6 @@ project(haze VERSION 0.1.0 LANGUAGES CXX)
 # Build options
 # ---------------------------------------------------------------------------
 option(HAZE_TESTS "Build the GoogleTest suite (ctest)" ON)
-option(HAZE_BENCHMARKS "Build the benchmark executables" ON)
 option(HAZE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAZE_FUZZ "Build the libFuzzer harnesses tests/fuzz (clang; tools/fuzz builds and runs them)" OFF)
 
@@ -89,9 +88,6 @@ endif()
 
 if(HAZE_TESTS)
   haze_require(GTest libgtest-dev)
-endif()
-if(HAZE_BENCHMARKS)
-  haze_require(benchmark libbenchmark-dev)
 endif()
 
 # ---------------------------------------------------------------------------
