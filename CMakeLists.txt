@@ -103,8 +103,10 @@ endif()
 configure_file(cli/src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/haze/version.hpp @ONLY)
 
 # ---------------------------------------------------------------------------
-# Modules (dependencies point one way: airlight <- methods, shadows <- renderer <- cli)
+# Modules (dependencies point one way: airlight <- methods, shadows <- renderer <- cli;
+# images <- renderer, fit)
 # ---------------------------------------------------------------------------
+add_subdirectory(images)
 add_subdirectory(airlight)
 add_subdirectory(methods)
 add_subdirectory(shadows)

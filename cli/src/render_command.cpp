@@ -16,7 +16,7 @@
 #include "command.hpp"
 #include "haze/renderer/image_io.hpp"
 #include "haze/renderer/partial.hpp"
-#include "haze/renderer/image_plugin.hpp"
+#include "haze/images/plugin.hpp"
 #include "haze/renderer/render.hpp"
 
 namespace {

@@ -1,6 +1,6 @@
 #include "haze/fit/plot.hpp"
 
-#include "haze/renderer/image_plugin.hpp"
+#include "haze/images/plugin.hpp"
 
 #include <algorithm>
 #include <array>

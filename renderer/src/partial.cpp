@@ -1,6 +1,6 @@
 // Partial renders: writing a cancelled frame with its tile marks, reading it back, resuming.
 #include "haze/renderer/partial.hpp"
-#include "haze/renderer/image_plugin.hpp"
+#include "haze/images/plugin.hpp"
 
 
 #include <algorithm>

@@ -4,7 +4,7 @@
 // OpenImageIO pulls in about 260 shared libraries (codecs for formats haze never writes), and
 // resolving their symbols took ~0.2 s of every haze invocation, for the commands that touch no
 // image as much as for render. So the code that calls OpenImageIO lives in a loadable module,
-// haze_oiio.so (renderer/plugin/oiio_module.cpp), which images() opens with dlopen the first
+// haze_oiio.so (images/src/oiio_module.cpp), which images() opens with dlopen the first
 // time an image is read or written; preload_images() starts that in a background thread so
 // that a render overlaps it with its own work. The module is built beside the haze binary;
 // the loader looks for it in the executable's directory, then in the build directory it was

@@ -1,8 +1,8 @@
-// haze_oiio.so: the only code that calls OpenImageIO (see image_plugin.hpp for why it is a
+// haze_oiio.so: the only code that calls OpenImageIO (see haze/images/plugin.hpp for why it is a
 // separately loaded module).
 #include <OpenImageIO/imageio.h>
 
-#include "haze/renderer/image_plugin.hpp"
+#include "haze/images/plugin.hpp"
 
 namespace {
 

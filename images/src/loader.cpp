@@ -1,4 +1,4 @@
-// Loads haze_oiio.so (image_plugin.hpp).
+// Loads haze_oiio.so (plugin.hpp).
 #include <dlfcn.h>
 
 #include <filesystem>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "haze/renderer/image_plugin.hpp"
+#include "haze/images/plugin.hpp"
 
 namespace haze::images {
 namespace {
