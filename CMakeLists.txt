@@ -5,6 +5,7 @@ project(haze VERSION 0.1.0 LANGUAGES CXX)
 # Build options
 # ---------------------------------------------------------------------------
 option(HAZE_TESTS "Build the GoogleTest suite (ctest)" ON)
+option(HAZE_FIT "Build haze fit (needs Ceres)" ON)
 option(HAZE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAZE_FUZZ "Build the libFuzzer harnesses tests/fuzz (clang; tools/fuzz builds and runs them)" OFF)
 
@@ -50,6 +51,9 @@ if(HAZE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  if(NOT HAZE_FIT)
+    message(FATAL_ERROR "haze: HAZE_FUZZ needs HAZE_FIT (four of the harnesses are haze::fit's readers)")
+  endif()
 endif()
 
 # ---------------------------------------------------------------------------
@@ -70,7 +74,9 @@ haze_require(CLI11 libcli11-dev)
 haze_require(nlohmann_json nlohmann-json3-dev)
 haze_require(tomlplusplus libtomlplusplus-dev)
 haze_require(CGAL libcgal-dev)
-haze_require(Ceres libceres-dev)
+if(HAZE_FIT)
+  haze_require(Ceres libceres-dev)
+endif()
 haze_require(Imath libopenexr-dev)
 haze_require(OpenEXR libopenexr-dev)
 find_package(Threads REQUIRED)
@@ -111,14 +117,17 @@ add_subdirectory(airlight)
 add_subdirectory(methods)
 add_subdirectory(shadows)
 add_subdirectory(renderer)
-add_subdirectory(fit)
+if(HAZE_FIT)
+  add_subdirectory(fit)
+endif()
 add_subdirectory(cli)
 
 if(HAZE_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-# Fuzzing entry points, harnesses (HAZE_FUZZ) and their regression test (HAZE_TESTS).
-if(HAZE_TESTS OR HAZE_FUZZ)
+# Fuzzing entry points, harnesses (HAZE_FUZZ) and their regression test (HAZE_TESTS). Four of
+# the six harnesses are haze::fit's readers, so they need HAZE_FIT.
+if((HAZE_TESTS OR HAZE_FUZZ) AND HAZE_FIT)
   add_subdirectory(tests/fuzz)
 endif()

@@ -22,5 +22,7 @@ haze_module_tests(airlight haze::airlight haze::methods nlohmann_json::nlohmann_
 haze_module_tests(methods haze::methods nlohmann_json::nlohmann_json)
 haze_module_tests(shadows haze::shadows)
 haze_module_tests(renderer haze::renderer)
-haze_module_tests(fit haze::fit nlohmann_json::nlohmann_json)
+if(HAZE_FIT)
+  haze_module_tests(fit haze::fit nlohmann_json::nlohmann_json)
+endif()
 haze_module_tests(cli haze::airlight nlohmann_json::nlohmann_json)
