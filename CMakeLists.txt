@@ -109,9 +109,10 @@ endif()
 configure_file(cli/src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/haze/version.hpp @ONLY)
 
 # ---------------------------------------------------------------------------
-# Modules (dependencies point one way: airlight <- methods, shadows <- renderer <- cli;
+# Modules (dependencies point one way: base <- airlight <- methods, shadows <- renderer <- cli;
 # images <- renderer, fit)
 # ---------------------------------------------------------------------------
+add_subdirectory(base)
 add_subdirectory(images)
 add_subdirectory(airlight)
 add_subdirectory(methods)

@@ -47,7 +47,7 @@ double number(const json& v, const std::string& what) {
   return x;
 }
 
-al::Vec3 vec3(const json& v, const std::string& what) {
+haze::Vec3 vec3(const json& v, const std::string& what) {
   if (!v.is_array() || v.size() != 3)
     throw QueryError(what + ": expected an array of 3 numbers, got " + v.dump());
   return {number(v[0], what + "[0]"), number(v[1], what + "[1]"), number(v[2], what + "[2]")};
@@ -180,7 +180,7 @@ al::PiecewiseCosine parse_distribution(const json& v) {
 }
 
 struct Query {
-  al::Vec3 eye, dir, light_pos, axis{0, 0, 1};
+  haze::Vec3 eye, dir, light_pos, axis{0, 0, 1};
   double t0 = 0, t1 = std::numeric_limits<double>::infinity();
   double intensity = 1, sigma_s = 0, sigma_a = 0;
   al::PiecewiseCosine phase = al::phase::isotropic();
@@ -197,7 +197,7 @@ Query parse_query(const json& q) {
   Query r;
   r.eye = vec3(q["eye"], "eye");
   r.dir = vec3(q["dir"], "dir");
-  if (al::length(r.dir) == 0) throw QueryError("dir: must not be the zero vector");
+  if (haze::length(r.dir) == 0) throw QueryError("dir: must not be the zero vector");
   // dir is normalised by ray_light_geometry (in double-double).
   if (q.contains("t0")) r.t0 = number(q["t0"], "t0");
   if (q.contains("t1")) {
@@ -218,8 +218,8 @@ Query parse_query(const json& q) {
   r.light_pos = vec3(light["position"], "light.position");
   if (light.contains("axis")) {
     r.axis = vec3(light["axis"], "light.axis");
-    if (al::length(r.axis) == 0) throw QueryError("light.axis: must not be the zero vector");
-    r.axis = al::normalized(r.axis);
+    if (haze::length(r.axis) == 0) throw QueryError("light.axis: must not be the zero vector");
+    r.axis = haze::normalized(r.axis);
   }
   if (light.contains("intensity")) r.intensity = number(light["intensity"], "light.intensity");
   if (r.intensity < 0) throw QueryError("light.intensity: must be ≥ 0");

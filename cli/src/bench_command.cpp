@@ -43,7 +43,7 @@ struct Mode {
 };
 
 struct Sample {
-  al::Vec3 eye, dir, light, axis;
+  haze::Vec3 eye, dir, light, axis;
   double t0, t1;
 };
 
@@ -56,7 +56,7 @@ struct Rng {
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return ((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
   }
-  al::Vec3 unit() {
+  haze::Vec3 unit() {
     const double z = 2 * uniform() - 1, p = 2 * M_PI * uniform(), r = std::sqrt(1 - z * z);
     return {r * std::cos(p), r * std::sin(p), z};
   }
@@ -67,7 +67,7 @@ std::vector<Sample> make_samples(std::size_t n) {
   std::vector<Sample> s(n);
   for (auto& x : s) {
     x.eye = {0, 0, 0};
-    x.dir = al::normalized(al::Vec3{rng.uniform() - 0.5, rng.uniform() - 0.5, 1.0});
+    x.dir = haze::normalized(haze::Vec3{rng.uniform() - 0.5, rng.uniform() - 0.5, 1.0});
     x.light = {10 * rng.uniform() - 5, 10 * rng.uniform() - 5, 5 + 10 * rng.uniform()};
     x.axis = rng.unit();
     x.t0 = 2 * rng.uniform();

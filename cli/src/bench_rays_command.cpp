@@ -66,13 +66,13 @@ int run(const Options& o) {
               t1, t16, t1 / t16, disagree);
   // Shadow rays from each light to the visible points.
   for (std::size_t l = 0; l < scene.lights.size(); ++l) {
-    const hs::Vec3 light = scene.lights[l].position;
-    std::vector<hs::Vec3> dirs(n);
+    const haze::Vec3 light = scene.lights[l].position;
+    std::vector<haze::Vec3> dirs(n);
     std::vector<double> far(n);
     for (std::size_t i = 0; i < n; ++i) {
       const double t = std::isinf(single[i].t) ? 1e3 : single[i].t;
-      const hs::Vec3 q = rays[i].origin + t * rays[i].dir - light;
-      const double d = haze::airlight::length(q);
+      const haze::Vec3 q = rays[i].origin + t * rays[i].dir - light;
+      const double d = haze::length(q);
       dirs[i] = (1.0 / d) * q;
       far[i] = d * (1 - 1e-4);
     }
@@ -94,7 +94,7 @@ int run(const Options& o) {
   const auto exact = hs::make_shadow_method("exact", rs, hr::scene_meshes(scene), {});
   std::vector<hs::Interval> out;
   for (std::size_t l = 0; l < scene.lights.size(); ++l) {
-    const hs::Vec3 light = scene.lights[l].position;
+    const haze::Vec3 light = scene.lights[l].position;
     const double te = ns_per_ray([&] {
       for (std::size_t i = 0; i < n; ++i) {
         exact->lit_intervals(rays[i], light, single[i].t, out);

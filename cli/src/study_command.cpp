@@ -47,7 +47,7 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 // One row of a reference table: the query, its reference and the derived study fields.
 struct Row {
   std::string id, case_name, mode;
-  al::Vec3 eye, dir, light, axis{0, 0, 1};
+  haze::Vec3 eye, dir, light, axis{0, 0, 1};
   double t0 = 0, t1 = inf;
   double intensity = 1, sigma_s = 0, sigma_a = 0;
   al::CosinePolynomial phase = al::phase::isotropic();
@@ -62,7 +62,7 @@ struct TableError : std::runtime_error {
 };
 
 // obj[key] as a vector; TableError naming the key and what it holds unless three numbers.
-al::Vec3 vec(const json& obj, const char* key) {
+haze::Vec3 vec(const json& obj, const char* key) {
   const json& j = obj.at(key);
   if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
     throw TableError(std::string(key) + ": expected [x, y, z] (three numbers), got " + j.dump());
@@ -120,7 +120,7 @@ std::vector<Row> load_table(const std::string& path, bool high_table) {
       if (q.contains("t1") && !q["t1"].is_string()) s.t1 = q["t1"].get<double>();
       const json& l = q.at("light");
       s.light = vec(l, "position");
-      if (l.contains("axis")) s.axis = al::normalized(vec(l, "axis"));
+      if (l.contains("axis")) s.axis = haze::normalized(vec(l, "axis"));
       s.intensity = l.value("intensity", 1.0);
       if (l.contains("distribution")) s.distribution = polynomial(l["distribution"], false);
       const json& m = q.at("medium");

@@ -109,7 +109,7 @@ int run(const Options& o) {
              static_cast<double>(rays.size());
     };
     // Lit intervals of every (ray, light) and the time per query.
-    std::vector<al::Vec3> positions;
+    std::vector<haze::Vec3> positions;
     for (const auto& l : scene.lights) positions.push_back(l.position);
     const std::vector<haze::shadows::TriangleMesh> meshes = hr::scene_meshes(scene);
     auto intervals = [&](const std::string& method, std::vector<std::vector<Interval>>& out) {

@@ -105,9 +105,9 @@ Integrator::Integrator(const Scene& scene, const std::vector<shadows::TriangleMe
   m_shadows = shadows::make_shadow_method(shadow_name, m_rays, meshes, lights);
   const Camera& c = scene.camera;
   m_eye = c.position;
-  m_forward = al::normalized(c.look_at - c.position);
-  m_right = al::normalized(al::cross(m_forward, c.up));
-  m_up = al::cross(m_right, m_forward);
+  m_forward = haze::normalized(c.look_at - c.position);
+  m_right = haze::normalized(haze::cross(m_forward, c.up));
+  m_up = haze::cross(m_right, m_forward);
   m_tan_half = std::tan(0.5 * c.vfov * std::numbers::pi / 180);
 }
 
@@ -116,7 +116,7 @@ Ray Integrator::camera_ray(double x, double y) const {
   const double aspect = static_cast<double>(c.width) / c.height;
   const double sx = (2 * x / c.width - 1) * m_tan_half * aspect;
   const double sy = (1 - 2 * y / c.height) * m_tan_half;
-  return Ray{m_eye, al::normalized(m_forward + sx * m_right + sy * m_up)};
+  return Ray{m_eye, haze::normalized(m_forward + sx * m_right + sy * m_up)};
 }
 
 TraceState Integrator::make_state() const {
@@ -139,19 +139,19 @@ Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit, const char
   const Object& object = m_scene.objects[hit.object];
   const Vec3 x = ray.origin + hit.t * ray.dir;
   // Two-sided surfaces: the normal faces the eye.
-  const Vec3 n = al::dot(hit.normal, ray.dir) > 0 ? -1.0 * hit.normal : hit.normal;
+  const Vec3 n = haze::dot(hit.normal, ray.dir) > 0 ? -1.0 * hit.normal : hit.normal;
   Rgb reflected{0, 0, 0};
   for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
     const PointLight& light = m_scene.lights[li];
     const Vec3 to_light = light.position - x;
-    const double d = al::length(to_light);
+    const double d = haze::length(to_light);
     if (!(d > 0)) continue;
     const Vec3 wi = (1.0 / d) * to_light;
-    const double cos_i = al::dot(n, wi);
+    const double cos_i = haze::dot(n, wi);
     if (cos_i <= 0) continue;
     if (blocked ? blocked[li] : m_rays.segment_occluded(light.position, x)) continue;
     // ς = axis·(x - light)/d, the direction in which the light emits towards x.
-    const double D = light.distribution(-al::dot(light.axis, wi));
+    const double D = light.distribution(-haze::dot(light.axis, wi));
     for (int c = 0; c < 3; ++c)
       reflected[c] += object.albedo[c] / std::numbers::pi * cos_i * light.intensity[c] * D *
                       std::exp(-sigma_t[c] * d) / (d * d);
@@ -304,8 +304,8 @@ RaySample Integrator::trace_mc(const Ray& ray, std::mt19937_64& rng) const {
   const double sigma_bar = (sigma_t[0] + sigma_t[1] + sigma_t[2]) / 3;
   for (const PointLight& light : m_scene.lights) {
     const Vec3 w = light.position - ray.origin;
-    const double x_h = al::dot(w, ray.dir);
-    const double h = std::max(al::length(w - x_h * ray.dir), 1e-9 * std::max(1.0, al::length(w)));
+    const double x_h = haze::dot(w, ray.dir);
+    const double h = std::max(haze::length(w - x_h * ray.dir), 1e-9 * std::max(1.0, haze::length(w)));
     const double th_a = std::atan2(-x_h, h);
     const double th_b = std::isinf(t_s) ? std::numbers::pi / 2 : std::atan2(t_s - x_h, h);
     // Equiangular pdf in t: h / ((θb - θa)(h² + (t - x_h)²)).
@@ -324,13 +324,13 @@ RaySample Integrator::trace_mc(const Ray& ray, std::mt19937_64& rng) const {
       if (!(t >= 0 && t <= t_s) || std::isinf(t)) return;
       const Vec3 x = ray.origin + t * ray.dir;
       const Vec3 q = x - light.position;
-      const double d = al::length(q);
+      const double d = haze::length(q);
       if (!(d > 0)) return;
       if (m_rays.segment_occluded(light.position, x)) return;
       const Vec3 w_in = (1.0 / d) * q;
-      const double mu = -al::dot(w_in, ray.dir);
+      const double mu = -haze::dot(w_in, ray.dir);
       const double pd = pdf_equiangular(t) + pdf_distance(t);
-      const double angular = medium.phase(mu) * light.distribution(al::dot(light.axis, w_in));
+      const double angular = medium.phase(mu) * light.distribution(haze::dot(light.axis, w_in));
       for (int c = 0; c < 3; ++c)
         s.medium[c] += medium.sigma_s[c] * light.intensity[c] * angular *
                        std::exp(-sigma_t[c] * (t + d)) / (d * d) / pd;

@@ -306,11 +306,11 @@ class SceneParser {
   std::optional<Vec3> direction(const toml::node& n, const std::string& path) {
     auto v = vec3(n, path);
     if (!v) return std::nullopt;
-    if (!(al::length(*v) > 0)) {
+    if (!(haze::length(*v) > 0)) {
       m_diag.error(n.source(), path + ": expected a non-zero direction [x, y, z], got [0, 0, 0]");
       return std::nullopt;
     }
-    return al::normalized(*v);
+    return haze::normalized(*v);
   }
 
   // A number (grey) or [r, g, b], all ≥ 0.
@@ -370,10 +370,10 @@ class SceneParser {
       }
     }
     const Vec3 view = cam.look_at - cam.position;
-    if (!(al::length(view) > 0)) {
+    if (!(haze::length(view) > 0)) {
       m_diag.error(look ? look->source() : t.source(),
                    "camera.look_at: expected a point different from camera.position");
-    } else if (al::length(al::cross(al::normalized(view), cam.up)) < 1e-6) {
+    } else if (haze::length(haze::cross(haze::normalized(view), cam.up)) < 1e-6) {
       m_diag.error(up ? up->source() : t.source(),
                    "camera.up: expected a direction not parallel to the view direction");
     }

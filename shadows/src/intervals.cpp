@@ -18,13 +18,13 @@ int boundary_count(const std::vector<Interval>& intervals, double t_max) {
   return n;
 }
 
-SegmentMeasure::SegmentMeasure(airlight::Vec3 origin, airlight::Vec3 dir, airlight::Vec3 light,
+SegmentMeasure::SegmentMeasure(haze::Vec3 origin, haze::Vec3 dir, haze::Vec3 light,
                                double t_max)
     : m_t_max(t_max) {
   if (!std::isinf(t_max)) return;
-  const airlight::Vec3 w = light - origin;
-  m_x_h = airlight::dot(w, dir);
-  m_h = std::max(airlight::length(w - m_x_h * dir), 1e-12 * std::max(1.0, airlight::length(w)));
+  const haze::Vec3 w = light - origin;
+  m_x_h = haze::dot(w, dir);
+  m_h = std::max(haze::length(w - m_x_h * dir), 1e-12 * std::max(1.0, haze::length(w)));
   m_theta0 = std::atan2(-m_x_h, m_h);
 }
 

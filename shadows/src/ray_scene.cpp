@@ -146,7 +146,7 @@ Hit RayScene::intersect(const Ray& ray, double t_min, double t_max) const {
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
   hit.t = rh.ray.tfar;
   hit.object = rh.hit.geomID;
-  hit.normal = airlight::normalized(Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
+  hit.normal = haze::normalized(Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
   return hit;
 }
 
@@ -262,7 +262,7 @@ void RayScene::intersect_packet(const Ray* rays, int n, Hit* hits) const {
     if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
       hit.t = rh.ray.tfar[i];
       hit.object = rh.hit.geomID[i];
-      hit.normal = airlight::normalized(Vec3{rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]});
+      hit.normal = haze::normalized(Vec3{rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]});
     }
     hits[i] = hit;
   }
@@ -270,7 +270,7 @@ void RayScene::intersect_packet(const Ray* rays, int n, Hit* hits) const {
 
 bool RayScene::shadow_ray(Vec3 light, Vec3 point, Vec3& dir, double& t_far) {
   const Vec3 q = point - light;
-  const double d = airlight::length(q);
+  const double d = haze::length(q);
   t_far = 0;
   if (!(d > 0)) return false;
   dir = (1.0 / d) * q;

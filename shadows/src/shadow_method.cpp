@@ -42,11 +42,11 @@ class SampledShadows final : public ShadowMethod {
     }
     // Foot of the perpendicular from the light and the distance to the line (paper Table 1).
     const Vec3 w = light - ray.origin;
-    const double x_h = airlight::dot(w, ray.dir);
-    const double h_true = airlight::length(w - x_h * ray.dir);
+    const double x_h = haze::dot(w, ray.dir);
+    const double h_true = haze::length(w - x_h * ray.dir);
     // A light on (or very near) the line: any positive h gives a valid monotone map t(φ);
     // a floor keeps the samples from crowding at the light.
-    const double scale = std::max(airlight::length(w), std::isinf(t_max) ? 1.0 : t_max);
+    const double scale = std::max(haze::length(w), std::isinf(t_max) ? 1.0 : t_max);
     const double h = std::max(h_true, 1e-3 * scale);
     const double phi0 = std::atan2(-x_h, h);
     const double phi1 = std::isinf(t_max) ? std::numbers::pi / 2 : std::atan2(t_max - x_h, h);

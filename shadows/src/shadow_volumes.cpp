@@ -14,10 +14,6 @@ namespace haze::shadows {
 
 namespace {
 
-using airlight::cross;
-using airlight::dot;
-using airlight::length;
-
 // Shells of side quads: the first from the edge to distance R from the light, then each
 // `shell_growth` times farther, `shells` in all.
 constexpr int shells = 9;

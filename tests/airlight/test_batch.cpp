@@ -96,7 +96,7 @@ TEST(Batch, E1ScaledMatchesScalarAcrossRegions) {
 }
 
 struct Row {
-  al::Vec3 eye, dir, light, axis{0, 0, 1};
+  haze::Vec3 eye, dir, light, axis{0, 0, 1};
   double t0 = 0, t1 = inf, sigma_s = 0, sigma_t = 0, intensity = 1, ref = 0, bound = 0;
   al::CosinePolynomial phase = al::phase::isotropic();
   al::CosinePolynomial distribution = al::distribution::isotropic();
@@ -104,13 +104,13 @@ struct Row {
   std::string id;
 };
 
-al::Vec3 vec(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+haze::Vec3 vec(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
 
 // A direction uniform on the sphere (two uniforms from rng, in this order).
-al::Vec3 random_unit(std::mt19937_64& rng) {
+haze::Vec3 random_unit(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> uni(0, 1);
   const double z = 2 * uni(rng) - 1, p = 2 * M_PI * uni(rng), r = std::sqrt(1 - z * z);
-  return al::Vec3{r * std::cos(p), r * std::sin(p), z};
+  return haze::Vec3{r * std::cos(p), r * std::sin(p), z};
 }
 
 al::CosinePolynomial polynomial(const json& j, bool is_phase) {
@@ -141,7 +141,7 @@ std::vector<Row> load(const std::string& name) {
     if (q.contains("t1") && !q["t1"].is_string()) r.t1 = q["t1"].get<double>();
     const json& l = q["light"];
     r.light = vec(l["position"]);
-    if (l.contains("axis")) r.axis = al::normalized(vec(l["axis"]));
+    if (l.contains("axis")) r.axis = haze::normalized(vec(l["axis"]));
     r.intensity = l.value("intensity", 1.0);
     if (l.contains("distribution")) r.distribution = polynomial(l["distribution"], false);
     const json& m = q["medium"];
@@ -278,13 +278,13 @@ TEST(Batch, RandomRaysOrdersAndBatchSizes) {
     const auto light = al::distribution::legendre(b);
     const auto phase = trial % 3 == 0 ? al::phase::rayleigh() : al::phase::isotropic();
     // Light 1e-6 to 30 units from the ray, the eye anywhere along it.
-    const al::Vec3 dir = unit();
+    const haze::Vec3 dir = unit();
     const double h = std::pow(10.0, -6 + 7.5 * uni(rng));
-    al::Vec3 perp = unit();
-    perp = al::normalized(perp - al::dot(perp, dir) * dir);
+    haze::Vec3 perp = unit();
+    perp = haze::normalized(perp - haze::dot(perp, dir) * dir);
     const double along = 40 * uni(rng) - 10;
-    const al::Vec3 eye{0, 0, 0};
-    const al::Vec3 lpos = eye + along * dir + h * perp;
+    const haze::Vec3 eye{0, 0, 0};
+    const haze::Vec3 lpos = eye + along * dir + h * perp;
     const auto g = al::ray_light_geometry(eye, dir, lpos, unit());
     method.prepare(g, phase, light);
     const int n = 1 + static_cast<int>(uni(rng) * 19);
@@ -318,9 +318,9 @@ TEST(Batch, PiecewiseMethodForwardsToTheBatch) {
     al::PiecewiseMethod batched, single;
     double worst = 0;
     for (int trial = 0; trial < 200; ++trial) {
-      const al::Vec3 eye{0, 0, 0}, dir = al::normalized(al::Vec3{uni(rng) - 0.5, uni(rng) - 0.5, 1});
-      const al::Vec3 lpos{4 * uni(rng) - 2, 4 * uni(rng) - 2, 2 + 8 * uni(rng)};
-      const auto g = al::ray_light_geometry(eye, dir, lpos, al::normalized(al::Vec3{0, 0.2, -1}));
+      const haze::Vec3 eye{0, 0, 0}, dir = haze::normalized(haze::Vec3{uni(rng) - 0.5, uni(rng) - 0.5, 1});
+      const haze::Vec3 lpos{4 * uni(rng) - 2, 4 * uni(rng) - 2, 2 + 8 * uni(rng)};
+      const auto g = al::ray_light_geometry(eye, dir, lpos, haze::normalized(haze::Vec3{0, 0.2, -1}));
       batched.prepare(g, phase, *light);
       single.prepare(g, phase, *light);
       std::vector<double> sig, t0, t1, out;
@@ -356,8 +356,8 @@ TEST(Batch, ExtremeInputsStayFinite) {
   const auto phase = al::phase::rayleigh();
   const auto light = al::distribution::spot(10);
   for (double offset : {0.0, 1e-9, 1e-3, 1.0, 1e4}) {
-    const al::Vec3 eye{0, 0, 0}, dir{0, 0, 1};
-    const auto g = al::ray_light_geometry(eye, dir, al::Vec3{offset, 0, 5}, al::Vec3{0, 0.6, -0.8});
+    const haze::Vec3 eye{0, 0, 0}, dir{0, 0, 1};
+    const auto g = al::ray_light_geometry(eye, dir, haze::Vec3{offset, 0, 5}, haze::Vec3{0, 0.6, -0.8});
     method.prepare(g, phase, light);
     std::vector<double> sig, t0, t1;
     for (double st : {1e-300, 1e-20, 1e-6, 1.0, 1e3, 1e6, 1e12})
@@ -394,14 +394,14 @@ TEST(Batch, LanesOfManyRaysMatchEachRaysOwnBatch) {
     for (int k = 0; k <= light_order; ++k) b[k] = (2 * k + 1) * std::pow(0.8, k) * (uni(rng) + 0.5);
     const auto light = al::distribution::legendre(b);
     const auto phase = trial % 2 ? al::phase::rayleigh() : al::phase::isotropic();
-    const al::Vec3 lpos{10 * uni(rng) - 5, 10 * uni(rng) - 5, 10 * uni(rng) - 5};
-    const al::Vec3 axis = unit();
+    const haze::Vec3 lpos{10 * uni(rng) - 5, 10 * uni(rng) - 5, 10 * uni(rng) - 5};
+    const haze::Vec3 axis = unit();
     const int rays = 1 + static_cast<int>(uni(rng) * 40);
     batch.clear();
     struct Lane { al::RayLightGeometry g; double sig, t0, t1; };
     std::vector<Lane> expected_in;
     for (int r = 0; r < rays; ++r) {
-      const al::Vec3 eye{4 * uni(rng) - 2, 4 * uni(rng) - 2, 4 * uni(rng) - 2};
+      const haze::Vec3 eye{4 * uni(rng) - 2, 4 * uni(rng) - 2, 4 * uni(rng) - 2};
       const auto g = al::ray_light_geometry(eye, unit(), lpos, axis);
       const int id = batch.add_ray(g, phase, light);
       const int n = 1 + static_cast<int>(uni(rng) * 3);

@@ -62,10 +62,10 @@ double log_uniform(Rng& rng, double lo, double hi) {
 }
 int integer(Rng& rng, int lo, int hi) { return lo + static_cast<int>(rng() % (hi - lo + 1)); }
 
-al::Vec3 unit(Rng& rng) {
+haze::Vec3 unit(Rng& rng) {
   for (;;) {
-    const al::Vec3 v{uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
-    const double l = al::length(v);
+    const haze::Vec3 v{uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
+    const double l = haze::length(v);
     if (l > 0.1 && l <= 1) return (1 / l) * v;
   }
 }
@@ -232,14 +232,14 @@ const Function& pick(Rng& rng, const std::vector<Function> (&groups)[3]) {
 }
 
 struct Query {
-  al::Vec3 eye, dir, light, axis;
+  haze::Vec3 eye, dir, light, axis;
   double sigma_t = 0, t0 = 0, t1 = inf;
   const Function* phase = nullptr;
   const Function* light_d = nullptr;
   std::string kind;
 };
 
-std::string vec_text(al::Vec3 v) {
+std::string vec_text(haze::Vec3 v) {
   char b[160];
   std::snprintf(b, sizeof b, "[%.17g,%.17g,%.17g]", v.x, v.y, v.z);
   return b;
@@ -262,8 +262,8 @@ Query random_query(Rng& rng, const Pools& pools) {
   q.eye = {uniform(rng, -scale, scale), uniform(rng, -scale, scale), uniform(rng, -scale, scale)};
   q.dir = unit(rng);
   // A unit vector across the ray.
-  al::Vec3 across = al::cross(q.dir, unit(rng));
-  across = (1 / al::length(across)) * across;
+  haze::Vec3 across = haze::cross(q.dir, unit(rng));
+  across = (1 / haze::length(across)) * across;
   const double x_h = scale * uniform(rng, -3, 3);
   const int where = integer(rng, 0, 9);
   double h;
@@ -281,7 +281,7 @@ Query random_query(Rng& rng, const Pools& pools) {
   // must still be finite); σt·|eye - light| in [1e-6, 700] (where results do not underflow);
   // H in [1e-8, 100].
   const int s = integer(rng, 0, 9);
-  const double d_light = al::length(q.light - q.eye);
+  const double d_light = haze::length(q.light - q.eye);
   if (s == 0) q.sigma_t = 0;
   else if (s == 1 && h > 0) q.sigma_t = log_uniform(rng, 1, 1e4) / h;
   else if (s < 6 || !(h > 0)) q.sigma_t = log_uniform(rng, 1e-6, 700) / std::max(d_light, 1e-3 * scale);
@@ -409,7 +409,7 @@ TEST(Property, MillionRandomSegmentsAreFiniteAndWithinTheBound) {
 // 1024-point Gauss-Legendre rule (gauss:1024, its own error below 1e-13 here).
 TEST(Property, FarTailSegmentsMatchQuadrature) {
   struct Case {
-    al::Vec3 eye, dir, light, axis;
+    haze::Vec3 eye, dir, light, axis;
     double t0, t1, sigma_t;
     al::CosinePolynomial phase, distribution;
   };

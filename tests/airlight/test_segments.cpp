@@ -32,7 +32,7 @@ using nlohmann::json;
 
 struct Segment {
   std::string id;
-  al::Vec3 eye, dir, light, axis{0, 0, 1};
+  haze::Vec3 eye, dir, light, axis{0, 0, 1};
   double t0 = 0, t1 = std::numeric_limits<double>::infinity();
   double intensity = 1, sigma_s = 0, sigma_a = 0;
   al::CosinePolynomial phase = al::phase::isotropic();
@@ -41,7 +41,7 @@ struct Segment {
   int order = 0;
 };
 
-al::Vec3 vec(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+haze::Vec3 vec(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
 
 al::CosinePolynomial polynomial(const json& j, bool is_phase) {
   if (j.is_string()) {
@@ -72,7 +72,7 @@ std::vector<Segment> load(const std::string& name) {
     if (q.contains("t1") && !q["t1"].is_string()) s.t1 = q["t1"].get<double>();
     const json& l = q["light"];
     s.light = vec(l["position"]);
-    if (l.contains("axis")) s.axis = al::normalized(vec(l["axis"]));
+    if (l.contains("axis")) s.axis = haze::normalized(vec(l["axis"]));
     s.intensity = l.value("intensity", 1.0);
     if (l.contains("distribution")) s.distribution = polynomial(l["distribution"], false);
     const json& m = q["medium"];

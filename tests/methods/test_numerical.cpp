@@ -36,7 +36,7 @@ struct Case {
 // A smooth case: the light 1 unit off the ray, segment of a few units, Rayleigh phase and a
 // cos^4 spot.
 Case smooth(double t1 = 6.0) {
-  return {al::ray_light_geometry({0, 0, 0}, {0, 0, 1}, {1, 0.2, 2}, al::normalized(al::Vec3{0.3, 0, 1})),
+  return {al::ray_light_geometry({0, 0, 0}, {0, 0, 1}, {1, 0.2, 2}, haze::normalized(haze::Vec3{0.3, 0, 1})),
           al::phase::rayleigh(), al::distribution::spot(4), 0.3, 0.5, t1};
 }
 
@@ -186,7 +186,7 @@ struct Row {
   std::string id, case_name;
 };
 
-al::Vec3 vec(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+haze::Vec3 vec(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
 
 al::CosinePolynomial polynomial(const nlohmann::json& j, bool is_phase) {
   if (j.is_string())
@@ -212,7 +212,7 @@ std::vector<Row> load_every(int k) {
     r.case_name = q.value("case", "");
     const auto& l = q["light"];
     const auto& m = q["medium"];
-    const al::Vec3 axis = l.contains("axis") ? al::normalized(vec(l["axis"])) : al::Vec3{0, 0, 1};
+    const haze::Vec3 axis = l.contains("axis") ? haze::normalized(vec(l["axis"])) : haze::Vec3{0, 0, 1};
     r.g = al::ray_light_geometry(vec(q["eye"]), vec(q["dir"]), vec(l["position"]), axis);
     r.dist = l.contains("distribution") ? polynomial(l["distribution"], false) : al::distribution::isotropic();
     r.phase = m.contains("phase") ? polynomial(m["phase"], true) : al::phase::isotropic();

@@ -70,7 +70,7 @@ TEST(Sun2005, BilinearErrorFallsAsTheTableGrows) {
 }
 
 al::RayLightGeometry geometry() {
-  return al::ray_light_geometry({0, 0, 0}, {0, 0, 1}, {1, 0.2, 2}, al::normalized(al::Vec3{0.3, 0, 1}));
+  return al::ray_light_geometry({0, 0, 0}, {0, 0, 1}, {1, 0.2, 2}, haze::normalized(haze::Vec3{0.3, 0, 1}));
 }
 
 TEST(Sun2005, ExactWithoutExtinctionAndCloseInsideTheTable) {

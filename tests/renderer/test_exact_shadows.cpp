@@ -18,6 +18,7 @@ namespace {
 
 using namespace haze::renderer;
 namespace al = haze::airlight;
+using haze::Vec3;
 
 const std::string scenes_dir = std::string(HAZE_TEST_DATA_DIR) + "/../scenes/";
 
@@ -42,8 +43,8 @@ TEST_P(ExactShadowScene, AgreesWithDenseShadowRays) {
       // Sample points: t(φ) = x_h + h·tan φ over the angle range, which is also even in t
       // for a finite segment when mapped back (the spacing is measured in φ).
       const Vec3 w = light.position - ray.origin;
-      const double x_h = al::dot(w, ray.dir);
-      const double h = std::max(al::length(w - x_h * ray.dir), 1e-9);
+      const double x_h = haze::dot(w, ray.dir);
+      const double h = std::max(haze::length(w - x_h * ray.dir), 1e-9);
       const double phi0 = std::atan2(-x_h, h);
       const double phi1 = std::isinf(t_s) ? std::numbers::pi / 2 : std::atan2(t_s - x_h, h);
       const double dphi = (phi1 - phi0) / n;
@@ -69,7 +70,7 @@ TEST_P(ExactShadowScene, AgreesWithDenseShadowRays) {
         const double t = t_of(phi);
         if (!(t > 0 && t < t_s)) continue;
         const Vec3 q = ray.origin + t * ray.dir - light.position;
-        const double d = al::length(q);
+        const double d = haze::length(q);
         const bool visible = !(d > 0) || !rays.occluded({light.position, (1.0 / d) * q}, 0, d * (1 - 1e-7));
         disagree += visible != in_lit(t);
       }

@@ -36,7 +36,7 @@ distribution = {spot = 4}
       const auto& d = row["dir"];
       const haze::shadows::Ray ray{
           {o[0].get<double>(), o[1].get<double>(), o[2].get<double>()},
-          haze::airlight::normalized({d[0].get<double>(), d[1].get<double>(), d[2].get<double>()})};
+          haze::normalized({d[0].get<double>(), d[1].get<double>(), d[2].get<double>()})};
       const RaySample s = integrator.trace(ray, state);
       for (int c = 0; c < 3; ++c) {
         const double ref = std::stod(row["L"][c].get<std::string>());

@@ -45,9 +45,9 @@ intensity = [2, 3, 4]
     for (int y = 0; y < 8; ++y)
       for (int x = 0; x < 12; ++x) {
         const Ray r = integ.camera_ray(x + 0.5, y + 0.5);
-        const haze::airlight::Vec3 w = scene.lights[0].position - r.origin;
-        const double x_h = haze::airlight::dot(w, r.dir);
-        const double h = haze::airlight::length(w - x_h * r.dir);
+        const haze::Vec3 w = scene.lights[0].position - r.origin;
+        const double x_h = haze::dot(w, r.dir);
+        const double h = haze::length(w - x_h * r.dir);
         const double a = (pi / 2 + std::atan(x_h / h)) / (4 * pi * h);
         for (int c = 0; c < 3; ++c) {
           const double expected = sigma * scene.lights[0].intensity[c] * a;
@@ -243,7 +243,7 @@ TEST(Render, MonteCarloAgreesWithTheClosedForm) {
 // Sampled shadows against a sphere whose shadow boundary on the ray is known analytically:
 // x(t) is shadowed where the angle between x - L and C - L is below asin(r/|C - L|).
 TEST(Shadows, SampledMatchesTheAnalyticShadowOfASphere) {
-  const haze::airlight::Vec3 light{0, 10, 0}, centre{0, 5, 0};
+  const haze::Vec3 light{0, 10, 0}, centre{0, 5, 0};
   const double r = 1;
   const int segments = 512;
   auto mesh = detail::sphere_mesh(r, segments);
@@ -252,8 +252,8 @@ TEST(Shadows, SampledMatchesTheAnalyticShadowOfASphere) {
   const auto sampled = haze::shadows::make_shadow_method("sampled:64", scene);
   // Boundaries for a sphere of radius rr: roots of (p·a + t v·a)² = cos²α |p + t v|².
   const auto boundaries = [&](const Ray& ray, double rr) {
-    const auto a = haze::airlight::normalized(centre - light);
-    const double c2 = 1 - std::pow(rr / haze::airlight::length(centre - light), 2);
+    const auto a = haze::normalized(centre - light);
+    const double c2 = 1 - std::pow(rr / haze::length(centre - light), 2);
     const auto p = ray.origin - light;
     const double pa = dot(p, a), va = dot(ray.dir, a);
     const double qa = va * va - c2, qb = 2 * (pa * va - c2 * dot(p, ray.dir)),

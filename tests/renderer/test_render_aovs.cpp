@@ -20,13 +20,13 @@
 #include <string>
 #include <vector>
 
-#include "haze/airlight/vec3.hpp"
+#include "haze/base/vec3.hpp"
 #include "haze/renderer/image_io.hpp"
 
 namespace {
 
 using namespace haze::renderer;
-using haze::airlight::Vec3;
+using haze::Vec3;
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
@@ -78,8 +78,8 @@ translate = [0, 3, 0]
 // The pinhole camera ray through pixel centre (x + 0.5, y + 0.5): image plane at distance 1
 // along the view direction, half height tan(vfov/2), square pixels, y down.
 Vec3 camera_dir(int x, int y) {
-  using haze::airlight::cross;
-  using haze::airlight::normalized;
+  using haze::cross;
+  using haze::normalized;
   const Vec3 f = normalized(look_at - eye);
   const Vec3 r = normalized(cross(f, Vec3{0, 1, 0}));
   const Vec3 u = cross(r, f);

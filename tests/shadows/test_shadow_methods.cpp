@@ -13,7 +13,7 @@ using haze::shadows::Interval;
 using haze::shadows::Ray;
 using haze::shadows::RayScene;
 using haze::shadows::TriangleMesh;
-using haze::shadows::Vec3;
+using haze::Vec3;
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 

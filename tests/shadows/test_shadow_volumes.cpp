@@ -23,7 +23,7 @@ using haze::shadows::Interval;
 using haze::shadows::Ray;
 using haze::shadows::RayScene;
 using haze::shadows::TriangleMesh;
-using haze::shadows::Vec3;
+using haze::Vec3;
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
@@ -146,7 +146,7 @@ void expect_same(const std::vector<Interval>& got, const std::vector<Interval>& 
 Vec3 random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> n;
   Vec3 v{n(rng), n(rng), n(rng)};
-  return (1.0 / haze::airlight::length(v)) * v;
+  return (1.0 / haze::length(v)) * v;
 }
 
 TEST(ShadowVolumes, OneBoxMatchesTheAnalyticShadowTo1e9) {
@@ -167,7 +167,7 @@ TEST(ShadowVolumes, OneBoxMatchesTheAnalyticShadowTo1e9) {
       const Vec3 target{std::uniform_real_distribution<>(-2, 2)(rng),
                         std::uniform_real_distribution<>(-2, 2)(rng),
                         std::uniform_real_distribution<>(-3, 0.5)(rng)};
-      const Ray ray{eye, haze::airlight::normalized(target - eye)};
+      const Ray ray{eye, haze::normalized(target - eye)};
       const double t_max = i % 3 == 0 ? inf : 12.0;
       const auto want = reference_lit({box}, light, ray, t_max);
       // Rays through the box itself would stop at it; the reference ignores that, so skip.
@@ -197,7 +197,7 @@ TEST(ShadowVolumes, AFenceOfThinSlatsKeepsEveryGap) {
   std::vector<Interval> out;
   std::vector<RayScene::Crossing> scratch;
   for (double y : {-0.3, 0.0, 0.41}) {
-    const Ray ray{{-3, y, 0}, haze::airlight::normalized(Vec3{1, 0.01, 0.001})};
+    const Ray ray{{-3, y, 0}, haze::normalized(Vec3{1, 0.01, 0.001})};
     const auto want = reference_lit(slats, light, ray, 10);
     volumes.lit_intervals(ray, 10, out, scratch);
     ASSERT_GE(want.size(), 12u) << "every gap is lit on the ray";
@@ -224,7 +224,7 @@ TEST(ShadowVolumes, GrazingRaysThroughSilhouetteVerticesAndEdges) {
     // Generic directions (not in a side plane, where visibility on the ray is ambiguous):
     // each touches the shadow only at p, entering and leaving through the corner ray.
     for (Vec3 d : {Vec3{1, 0, 0.3}, Vec3{0, 1, -0.25}, Vec3{1, 1, 0.1}, Vec3{1, -1, 0.3}, Vec3{-1, 1, -0.2}}) {
-      d = haze::airlight::normalized(d);
+      d = haze::normalized(d);
       const Ray ray{p - 5.0 * d, d};
       if (s.scene.occluded(ray, 0, 10)) continue;  // touches the box itself
       const auto want = reference_lit({box}, light, ray, 10);
@@ -240,7 +240,7 @@ TEST(ShadowVolumes, GrazingRaysThroughSilhouetteVerticesAndEdges) {
   // A ray in the plane of a side (x = 1 extruded: through the light's rays over the edge).
   const Vec3 a{1, -1, 2}, b{1, 1, 2};
   const Vec3 pa = light + 2.0 * (a - light), pb = light + 2.0 * (b - light);
-  const Ray in_plane{pa - 1.0 * (pb - pa), haze::airlight::normalized(pb - pa)};
+  const Ray in_plane{pa - 1.0 * (pb - pa), haze::normalized(pb - pa)};
   volumes.lit_intervals(in_plane, 20, out, scratch);
   for (const auto& i : out) {
     EXPECT_TRUE(std::isfinite(i.t0) && std::isfinite(i.t1));
@@ -257,7 +257,7 @@ TEST(ShadowVolumes, EyeInShadowLightInsideAndOccludersBehindTheLight) {
     // Eye in the box's shadow, looking out of it.
     const Vec3 light{0, 0, 4};
     const haze::shadows::ShadowVolumes v(s.scene, s.meshes, light);
-    const Ray ray{{0, 0, -1}, haze::airlight::normalized(Vec3{1, 0.2, 0})};
+    const Ray ray{{0, 0, -1}, haze::normalized(Vec3{1, 0.2, 0})};
     v.lit_intervals(ray, 30, out, scratch);
     expect_same(out, reference_lit({box}, light, ray, 30), 1e-9, "eye in shadow");
     ASSERT_EQ(out.size(), 1u);
@@ -267,7 +267,7 @@ TEST(ShadowVolumes, EyeInShadowLightInsideAndOccludersBehindTheLight) {
     // Light below the box, the ray above it: the shadow is behind the light's side.
     const Vec3 light{0.2, 0.1, -1};
     const haze::shadows::ShadowVolumes v(s.scene, s.meshes, light);
-    const Ray ray{{-8, 0.3, 5}, haze::airlight::normalized(Vec3{1, 0, 0.05})};
+    const Ray ray{{-8, 0.3, 5}, haze::normalized(Vec3{1, 0, 0.05})};
     v.lit_intervals(ray, 20, out, scratch);
     expect_same(out, reference_lit({box}, light, ray, 20), 1e-9, "occluder between");
     const Ray below{{-8, 0.3, -3}, {1, 0, 0}};
@@ -310,7 +310,7 @@ TEST(ShadowVolumes, OpenWallDegenerateTrianglesAndCoplanarTouchingPieces) {
   for (int i = 0; i < 200; ++i) {
     const Vec3 eye{std::uniform_real_distribution<>(-6, 6)(rng), -4,
                    std::uniform_real_distribution<>(-1, 3)(rng)};
-    const Vec3 d = haze::airlight::normalized(Vec3{std::uniform_real_distribution<>(-1, 1)(rng), -0.2,
+    const Vec3 d = haze::normalized(Vec3{std::uniform_real_distribution<>(-1, 1)(rng), -0.2,
                                                    std::uniform_real_distribution<>(-1, 1)(rng)});
     const Ray ray{eye, d};
     v.lit_intervals(ray, 15, out, scratch);

@@ -1,6 +1,6 @@
 #pragma once
 // Geometry of one view ray and one point light (seed paper Table 1, eq. 3-7).
-#include "haze/airlight/vec3.hpp"
+#include "haze/base/vec3.hpp"
 
 namespace haze::airlight {
 

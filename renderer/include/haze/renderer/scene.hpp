@@ -12,12 +12,10 @@
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/piecewise.hpp"
-#include "haze/airlight/vec3.hpp"
+#include "haze/base/vec3.hpp"
 #include "haze/shadows/ray_scene.hpp"
 
 namespace haze::renderer {
-
-using airlight::Vec3;
 
 // Limits of what a scene may ask for. Each is checked while parsing and reported as a
 // SceneError naming the file, line and column of the value that exceeds it (load_scene: the

@@ -2,7 +2,7 @@
 // Lit intervals of a view ray: sorted, disjoint [t0, t1] pieces of [0, t_surface].
 #include <vector>
 
-#include "haze/airlight/vec3.hpp"
+#include "haze/base/vec3.hpp"
 
 namespace haze::shadows {
 
@@ -23,7 +23,7 @@ int boundary_count(const std::vector<Interval>& intervals, double t_max);
 // AOV and haze study shadows both measure with it. t_max must be > 0.
 class SegmentMeasure {
  public:
-  SegmentMeasure(airlight::Vec3 origin, airlight::Vec3 dir, airlight::Vec3 light, double t_max);
+  SegmentMeasure(haze::Vec3 origin, haze::Vec3 dir, haze::Vec3 light, double t_max);
   double operator()(double t) const;
   // Σ m(t1) − m(t0) over the intervals.
   double of(const std::vector<Interval>& intervals) const;

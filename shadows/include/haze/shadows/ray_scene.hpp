@@ -12,11 +12,9 @@
 #include <span>
 #include <vector>
 
-#include "haze/airlight/vec3.hpp"
+#include "haze/base/vec3.hpp"
 
 namespace haze::shadows {
-
-using airlight::Vec3;
 
 // A ray origin + t·dir; dir must be unit length for distances to be in scene units.
 struct Ray {

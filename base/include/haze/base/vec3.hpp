@@ -1,8 +1,8 @@
 #pragma once
-// Minimal 3-vector used by the airlight module (double precision, scene units).
+// Minimal 3-vector shared by every part (double precision, scene units).
 #include <cmath>
 
-namespace haze::airlight {
+namespace haze {
 
 struct Vec3 {
   double x = 0, y = 0, z = 0;
@@ -24,4 +24,4 @@ inline Vec3 normalized(Vec3 a) {
   return l > 0 ? (1.0 / l) * a : Vec3{};
 }
 
-}  // namespace haze::airlight
+}  // namespace haze
