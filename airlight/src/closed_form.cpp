@@ -29,7 +29,7 @@
 #include <utility>
 
 #include "expint_detail.hpp"
-#include "haze/airlight/simd.hpp"
+#include "simd_detail.hpp"
 
 namespace haze::airlight {
 

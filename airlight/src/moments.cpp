@@ -46,14 +46,16 @@
 #include "haze/airlight/moments.hpp"
 
 #include "expint_detail.hpp"
+#include "moments_detail.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "haze/airlight/expint.hpp"
 #include "haze/airlight/gauss_legendre.hpp"
-#include "haze/airlight/simd.hpp"
+#include "simd_detail.hpp"
 
 namespace haze::airlight {
 namespace {
@@ -214,6 +216,33 @@ double homogeneous_growth(double H, std::size_t n, double cap) {
 
 static_assert(detail::kOlverLevels == sizeof(OlverAdjoint::K) / sizeof(OlverAdjoint::K[0]));
 
+MomentWorkspace::MomentWorkspace() = default;
+MomentWorkspace::~MomentWorkspace() = default;
+MomentWorkspace::MomentWorkspace(const MomentWorkspace& o)
+    : c(o.c), d(o.d), piece(o.piece), sums(o.sums),
+      cache(o.cache ? std::make_unique<MomentCache>(*o.cache) : nullptr) {}
+MomentWorkspace& MomentWorkspace::operator=(const MomentWorkspace& o) {
+  if (this != &o) *this = MomentWorkspace(o);
+  return *this;
+}
+MomentWorkspace::MomentWorkspace(MomentWorkspace&&) noexcept = default;
+MomentWorkspace& MomentWorkspace::operator=(MomentWorkspace&&) noexcept = default;
+
+void MomentWorkspace::forget_gamma() {
+  if (cache)
+    for (auto& e : cache->per_h) e.valid = false;
+}
+
+int MomentWorkspace::olver_level() const {
+  int level = -1;
+  if (cache)
+    for (const auto& e : cache->per_h)
+      if (e.valid)
+        for (int l = 0; l < detail::kOlverLevels; ++l)
+          if (e.level[l].solved && (level < 0 || l < level)) level = l;
+  return level;
+}
+
 SegmentEnds segment_ends(const RayLightGeometry& g, double sigma_t, double t0, double t1) {
   SegmentEnds s;
   const double h = g.h;
@@ -243,10 +272,12 @@ namespace {
 
 // The cache entry of H in ws (a fresh one, evicting the oldest of three, if H is not there).
 OlverAdjoint& cache_entry(MomentWorkspace& ws, double H, std::size_t n) {
-  for (auto& e : ws.per_h)
+  if (!ws.cache) ws.cache = std::make_unique<MomentCache>();
+  MomentCache& cache = *ws.cache;
+  for (auto& e : cache.per_h)
     if (e.valid && e.H == H && e.n == n) return e;
-  OlverAdjoint& e = ws.per_h[ws.next_slot];
-  ws.next_slot = (ws.next_slot + 1) % 3;
+  OlverAdjoint& e = cache.per_h[cache.next_slot];
+  cache.next_slot = (cache.next_slot + 1) % 3;
   e.valid = true;
   e.H = H;
   e.n = n;

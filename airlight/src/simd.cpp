@@ -6,6 +6,7 @@
 #include <hwy/highway.h>
 
 #include "haze/airlight/simd.hpp"
+#include "simd_detail.hpp"
 
 #include <vector>
 

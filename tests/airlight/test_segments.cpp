@@ -258,11 +258,7 @@ TEST(Segments, ClosedFormOlverLevelsEachMeetTheGates) {
       const al::SegmentEnds ends = al::segment_ends(g, st, s.t0, s.t1);
       const double sum = al::trig_moment_sum(ends, gamma, scratch, ws, route);
       if (route != al::MomentRoute::olver) continue;
-      int level = -1;
-      for (const auto& e : ws.per_h)
-        if (e.valid)
-          for (int l = levels - 1; l >= 0; --l)
-            if (e.level[l].solved) level = l;
+      const int level = ws.olver_level();
       ASSERT_GE(level, 0) << s.id;
       const double L = s.sigma_s * s.intensity * std::exp(ends.log_prefactor) * sum;
       const double err = L == s.ref ? 0.0 : std::abs(L - s.ref) / (std::abs(s.ref) + 1e-3 * s.bound);

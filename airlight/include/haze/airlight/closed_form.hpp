@@ -101,7 +101,7 @@ class ClosedFormRayBatch {
 // Trigonometric coefficients c_0..c_n (c_{-k} = conj c_k) of the real trigonometric polynomial
 // F(θ) = f(α sin θ + β cos θ), f a CosinePolynomial of order n and α² + β² ≤ 1 (exact up to
 // rounding; |c_k| ≤ max|f|): Clenshaw's recurrence for f's Legendre series run on cosine-series
-// coefficients (legendre_fourier in simd.hpp), O(n²/2), then the rotation e^{-ikθ0}.
+// coefficients (legendre_fourier, src/simd_detail.hpp), O(n²/2), then the rotation e^{-ikθ0}.
 // `scratch` is reused between calls.
 void trig_coefficients(const CosinePolynomial& f, double alpha, double beta,
                        std::vector<std::complex<double>>& out, std::vector<double>& scratch);

@@ -11,6 +11,7 @@
 // where γ_k are the trigonometric coefficients of Φ(-sin θ)·D(d_el sin θ + d_c cos θ).
 #include <complex>
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -34,43 +35,27 @@ SegmentEnds segment_ends(const RayLightGeometry& geometry, double sigma_t, doubl
 // Which evaluation route trig_moments took (for tests, studies and statistics).
 enum class MomentRoute { zero_extinction, forward, olver, short_interval };
 
-// Per-H data of trig_moment_sum for one coefficient vector γ (see there): the route test's
-// homogeneous growth; on Olver's route the elimination (resumable: it runs as far as the
-// deepest stopping level asked for so far), the stopping index K of each level it has passed,
-// and per level the adjoint solution z = T^{-T} g of Olver's tridiagonal system truncated at
-// that K (also in blocks). Every entry is a function of (H, N, γ) alone, whatever order the
-// intervals come in.
-struct OlverAdjoint {
-  bool valid = false;
-  double H = 0;
-  std::size_t n = 0;          // highest order N
-  double growth = 0;          // homogeneous_growth(H, N, cap)
-  std::size_t steps = 0;      // elimination steps done
-  std::complex<double> c_prev, y_prev;  // c'_k and y_k at k = steps
-  double sensitivity2 = 1;    // Π_{N ≤ j ≤ steps} |c'_j|²
-  std::size_t K[4] = {0, 0, 0, 0};      // each level's stopping index, 0 until reached
-  std::vector<std::complex<double>> y, inv_m;  // y_k and 1/m_k, k = 1..steps
-  struct Level {
-    bool solved = false;
-    std::vector<std::complex<double>> z;  // z_1..z_K (z[0] unused)
-    std::size_t blocks = 0;               // z in blocks of kAdjointBlock, transposed (moments.cpp)
-    std::vector<double> wr, wi;
-  };
-  Level level[4];
-};
+// trig_moment_sum's cache of Olver's adjoint solutions for the last three H (src/moments_detail.hpp).
+struct MomentCache;
 
 // Scratch space reused across calls (no allocation once grown).
 struct MomentWorkspace {
+  MomentWorkspace();
+  ~MomentWorkspace();
+  MomentWorkspace(const MomentWorkspace&);
+  MomentWorkspace& operator=(const MomentWorkspace&);
+  MomentWorkspace(MomentWorkspace&&) noexcept;
+  MomentWorkspace& operator=(MomentWorkspace&&) noexcept;
+
   std::vector<std::complex<double>> c, d;  // Olver's elimination coefficients (trig_moments)
   std::vector<std::complex<double>> piece;  // the far-tail route's moments of one piece
-  // trig_moment_sum's cache: the last three H (a ray's three colour channels), valid for the
-  // γ of the calls since the last forget_gamma().
-  OlverAdjoint per_h[3];
   std::vector<double> sums;  // scratch of the blocked sums
-  unsigned next_slot = 0;
-  void forget_gamma() {
-    for (auto& e : per_h) e.valid = false;
-  }
+  // trig_moment_sum's cache: the last three H (a ray's three colour channels), valid for the
+  // γ of the calls since the last forget_gamma(); created by the first trig_moment_sum.
+  std::unique_ptr<MomentCache> cache;
+  void forget_gamma();
+  // The lowest stopping level of Olver's route solved for a cached H, -1 if none (tests).
+  int olver_level() const;
 };
 
 // out[k] = M_k for k = 0..out.size()-1. Accuracy: |error of M_k| ≤ ~1e-14·M_0 over the whole

@@ -1,7 +1,8 @@
 #pragma once
 // SIMD kernels with runtime dispatch (Google Highway): the same binary uses AVX-512 where
-// the CPU has it, AVX2 or SSE4 elsewhere, and scalar code as a last resort.
-#include <complex>
+// the CPU has it, AVX2 or SSE4 elsewhere, and scalar code as a last resort. Public: what
+// other parts use (the instruction set in use; the Legendre series at many points); the
+// closed form's own kernels are declared in src/simd_detail.hpp.
 #include <cstddef>
 
 namespace haze::airlight {
@@ -14,21 +15,5 @@ const char* simd_target_name();
 // Σ|c_n| there.
 void legendre_series_batch(const double* c, int order, const double* x, double* out,
                            std::size_t count);
-
-// J block polynomials at two points: for j < J, with the coefficients in columns
-// (w[r·J + j] = coefficient r of block j, split into real parts wr and imaginary parts wi),
-//   q_j(x) = Σ_{r<B} w[r·J + j] x^r   at x = a and x = b,
-// into q[j] + i q[J + j] (at a) and q[2J + j] + i q[3J + j] (at b). Horner over r with the
-// blocks across SIMD lanes (fused multiply-adds where the target has them).
-void block_polynomials_2(const double* wr, const double* wi, std::size_t B, std::size_t J,
-                         std::complex<double> a, std::complex<double> b, double* q);
-
-// Fourier coefficients g_0..g_order of G(φ) = f(r cos φ), f = Σ_k c_k P_k (Legendre), two-sided:
-// G(φ) = Σ_{|j| ≤ order} g_j e^{ijφ}, g_{-j} = g_j (real). Clenshaw's recurrence for the Legendre
-// series run on the coefficient vectors of cosine series (multiplying by r cos φ shifts them),
-// O(order²/2) multiply-adds vectorised over j: exact algebra, rounding like Clenshaw's at each φ.
-// `scratch` holds legendre_fourier_scratch(order) doubles.
-std::size_t legendre_fourier_scratch(int order);
-void legendre_fourier(const double* c, int order, double r, double* out, double* scratch);
 
 }  // namespace haze::airlight
