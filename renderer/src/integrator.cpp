@@ -15,6 +15,7 @@
 #include "haze/renderer/methods.hpp"
 #include "haze/renderer/partial.hpp"
 #include "haze/renderer/render.hpp"
+#include "trace_state.hpp"
 
 namespace haze::renderer {
 
@@ -119,13 +120,23 @@ Ray Integrator::camera_ray(double x, double y) const {
   return Ray{m_eye, haze::normalized(m_forward + sx * m_right + sy * m_up)};
 }
 
+TraceState::TraceState() : scratch(std::make_unique<TraceScratch>()) {}
+TraceState::~TraceState() = default;
+TraceState::TraceState(TraceState&&) noexcept = default;
+TraceState& TraceState::operator=(TraceState&&) noexcept = default;
+const std::vector<double>& TraceState::lit_fraction() const { return scratch->lit_fraction; }
+const std::vector<int>& TraceState::shadow_boundaries() const { return scratch->shadow_boundaries; }
+const std::vector<double>& TraceState::packet_lit_fraction() const { return scratch->packet_lit_fraction; }
+const std::vector<int>& TraceState::packet_boundaries() const { return scratch->packet_boundaries; }
+
 TraceState Integrator::make_state() const {
-  TraceState s;
+  TraceState state;
+  TraceScratch& s = *state.scratch;
   if (m_factory) s.method = std::make_unique<al::PiecewiseMethod>(m_factory);
   s.intervals.reserve(64);
   s.lit_fraction.assign(m_scene.lights.size(), 0.0);
   s.shadow_boundaries.assign(m_scene.lights.size(), 0);
-  return s;
+  return state;
 }
 
 Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit, const char* blocked) const {
@@ -180,21 +191,21 @@ void Integrator::add_medium(const Ray& ray, std::size_t li,
   // One prepare per (ray, light), shared by intervals and channels.
   const al::RayLightGeometry g =
       al::ray_light_geometry(ray.origin, ray.dir, light.position, light.axis);
-  state.method->prepare(g, medium.phase, light.distribution);
+  state.scratch->method->prepare(g, medium.phase, light.distribution);
   // One batch for every (distinct σt of a lit channel, lit interval) pair: SIMD lanes of
   // the closed form (batch.hpp), equal to per-interval evaluate() up to rounding.
-  state.lane_sigma.clear();
-  state.lane_t0.clear();
-  state.lane_t1.clear();
+  state.scratch->lane_sigma.clear();
+  state.scratch->lane_t0.clear();
+  state.scratch->lane_t1.clear();
   for (int k = 0; k < groups.count; ++k)
     for (const auto& iv : intervals) {
-      state.lane_sigma.push_back(groups.distinct[k]);
-      state.lane_t0.push_back(iv.t0);
-      state.lane_t1.push_back(iv.t1);
+      state.scratch->lane_sigma.push_back(groups.distinct[k]);
+      state.scratch->lane_t0.push_back(iv.t0);
+      state.scratch->lane_t1.push_back(iv.t1);
     }
-  state.lane_out.resize(state.lane_sigma.size());
-  state.method->evaluate_batch(state.lane_sigma, state.lane_t0, state.lane_t1, state.lane_out);
-  groups.accumulate(state.lane_out.data(), intervals.size(), medium, light, s.medium);
+  state.scratch->lane_out.resize(state.scratch->lane_sigma.size());
+  state.scratch->method->evaluate_batch(state.scratch->lane_sigma, state.scratch->lane_t0, state.scratch->lane_t1, state.scratch->lane_out);
+  groups.accumulate(state.scratch->lane_out.data(), intervals.size(), medium, light, s.medium);
 }
 
 void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
@@ -208,12 +219,12 @@ void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
   if (groups.count == 0) return;
   const al::CosinePolynomial& phase = medium.phase.pieces()[0].poly;
   const al::CosinePolynomial& distribution = light.distribution.pieces()[0].poly;
-  al::ClosedFormRayBatch& batch = state.ray_batch;
+  al::ClosedFormRayBatch& batch = state.scratch->ray_batch;
   batch.clear();
-  state.ray_lane_start.assign(static_cast<std::size_t>(n), 0);
+  state.scratch->ray_lane_start.assign(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
     const std::vector<shadows::Interval>& iv = *intervals[i];
-    state.ray_lane_start[i] = batch.lanes();
+    state.scratch->ray_lane_start[i] = batch.lanes();
     if (iv.empty()) continue;
     const int r = batch.add_ray(
         al::ray_light_geometry(rays[i].origin, rays[i].dir, light.position, light.axis), phase,
@@ -224,7 +235,7 @@ void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
   const std::span<const double> a_out = batch.evaluate();
   for (int i = 0; i < n; ++i)
     if (!intervals[i]->empty())
-      groups.accumulate(a_out.data() + state.ray_lane_start[i], intervals[i]->size(), medium, light,
+      groups.accumulate(a_out.data() + state.scratch->ray_lane_start[i], intervals[i]->size(), medium, light,
                         out[i].medium);
 }
 
@@ -235,10 +246,10 @@ RaySample Integrator::trace(const Ray& ray, TraceState& state) const {
   s.z = t_s;
   for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
     const Vec3 light = m_scene.lights[li].position;
-    m_shadows->lit_intervals(ray, light, t_s, state.intervals);
-    if (li < state.lit_fraction.size())
-      shadow_stats(ray, light, t_s, state.intervals, state.lit_fraction[li], state.shadow_boundaries[li]);
-    add_medium(ray, li, state.intervals, state, s);
+    m_shadows->lit_intervals(ray, light, t_s, state.scratch->intervals);
+    if (li < state.scratch->lit_fraction.size())
+      shadow_stats(ray, light, t_s, state.scratch->intervals, state.scratch->lit_fraction[li], state.scratch->shadow_boundaries[li]);
+    add_medium(ray, li, state.scratch->intervals, state, s);
   }
   s.surface = surface_term(ray, hit);
   return s;
@@ -256,19 +267,19 @@ void Integrator::trace_packet(const Ray* rays, int n, TraceState& state, RaySamp
     out[i].z = t_s[i];
   }
   const std::size_t lights = m_scene.lights.size();
-  state.packet_lit_fraction.resize(P * lights);
-  state.packet_boundaries.resize(P * lights);
+  state.scratch->packet_lit_fraction.resize(P * lights);
+  state.scratch->packet_boundaries.resize(P * lights);
   std::vector<shadows::Interval>* outs[P];
-  for (int i = 0; i < n; ++i) outs[i] = &state.packet_intervals[i];
+  for (int i = 0; i < n; ++i) outs[i] = &state.scratch->packet_intervals[i];
   // Per ray i and light l: the surface point's shadow ray is blocked (surface_term's test,
   // traced as a packet), at [i · lights + l].
-  state.packet_blocked.resize(P * lights);
+  state.scratch->packet_blocked.resize(P * lights);
   for (std::size_t li = 0; li < lights; ++li) {
     const PointLight& light = m_scene.lights[li];
     m_shadows->lit_intervals_packet(rays, t_s, n, light.position, outs);
     for (int i = 0; i < n; ++i)
-      shadow_stats(rays[i], light.position, t_s[i], *outs[i], state.packet_lit_fraction[i * lights + li],
-                   state.packet_boundaries[i * lights + li]);
+      shadow_stats(rays[i], light.position, t_s[i], *outs[i], state.scratch->packet_lit_fraction[i * lights + li],
+                   state.scratch->packet_boundaries[i * lights + li]);
     // The closed form on plain polynomials: one SIMD batch over all the packet's rays.
     if (m_closed_form && m_scene.medium.phase.is_polynomial() && light.distribution.is_polynomial())
       add_medium_packet(rays, n, li, outs, state, out);
@@ -286,10 +297,10 @@ void Integrator::trace_packet(const Ray* rays, int n, TraceState& state, RaySamp
                                       dirs[i], t_far[i]);
     }
     m_rays.occluded_packet(light.position, dirs, t_far, n, hit_blocked);
-    for (int i = 0; i < n; ++i) state.packet_blocked[i * lights + li] = hit_blocked[i];
+    for (int i = 0; i < n; ++i) state.scratch->packet_blocked[i * lights + li] = hit_blocked[i];
   }
   for (int i = 0; i < n; ++i)
-    out[i].surface = surface_term(rays[i], hits[i], state.packet_blocked.data() + i * lights);
+    out[i].surface = surface_term(rays[i], hits[i], state.scratch->packet_blocked.data() + i * lights);
 }
 
 RaySample Integrator::trace_mc(const Ray& ray, std::mt19937_64& rng) const {
@@ -453,7 +464,7 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
     const int tx = tile_index % tiles_x, ty = tile_index / tiles_x;
     const int x_lo = w.x0 + tx * tile, x_hi = std::min(w.x1, x_lo + tile);
     const int y_lo = w.y0 + ty * tile, y_hi = std::min(w.y1, y_lo + tile);
-    std::vector<double>& light_sums = state.pixel_sums;  // [pixel of the block][2 · lights]
+    std::vector<double>& light_sums = state.scratch->pixel_sums;  // [pixel of the block][2 · lights]
     for (int by = y_lo / block * block; by < y_hi; by += block) {
       if (cancelled()) return;  // the tile stays unfinished
       for (int bx = x_lo / block * block; bx < x_hi; bx += block) {
@@ -478,8 +489,8 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
           for (int r = 0; r < n; ++r) {
             acc[r].add(samples[r]);
             for (std::size_t i = 0; i < lights; ++i) {
-              light_sums[(r * lights + i) * 2] += state.packet_lit_fraction[r * lights + i];
-              light_sums[(r * lights + i) * 2 + 1] += state.packet_boundaries[r * lights + i];
+              light_sums[(r * lights + i) * 2] += state.scratch->packet_lit_fraction[r * lights + i];
+              light_sums[(r * lights + i) * 2 + 1] += state.scratch->packet_boundaries[r * lights + i];
             }
           }
         }

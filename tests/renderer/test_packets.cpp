@@ -45,8 +45,8 @@ TEST_P(PacketScene, PacketsAgreeWithSingleRays) {
         }
       RaySample p[16], again[16];
       integrator.trace_packet(r, 16, packet, p);
-      const std::vector<double> fractions = packet.packet_lit_fraction;
-      const std::vector<int> bounds = packet.packet_boundaries;
+      const std::vector<double> fractions = packet.packet_lit_fraction();
+      const std::vector<int> bounds = packet.packet_boundaries();
       integrator.trace_packet(r, 16, packet, again);
       for (int k = 0; k < 16; ++k) {
         ++rays;
@@ -61,10 +61,10 @@ TEST_P(PacketScene, PacketsAgreeWithSingleRays) {
         }
         ASSERT_EQ(p[k].z, again[k].z);
         for (int l = 0; l < lights; ++l) {
-          ASSERT_EQ(fractions[k * lights + l], packet.packet_lit_fraction[k * lights + l]);
-          ASSERT_EQ(bounds[k * lights + l], packet.packet_boundaries[k * lights + l]);
-          if (!close(fractions[k * lights + l], single.lit_fraction[l]) ||
-              bounds[k * lights + l] != single.shadow_boundaries[l])
+          ASSERT_EQ(fractions[k * lights + l], packet.packet_lit_fraction()[k * lights + l]);
+          ASSERT_EQ(bounds[k * lights + l], packet.packet_boundaries()[k * lights + l]);
+          if (!close(fractions[k * lights + l], single.lit_fraction()[l]) ||
+              bounds[k * lights + l] != single.shadow_boundaries()[l])
             ++stats_differ;
         }
         if (!same) ++differ;

@@ -85,30 +85,27 @@ struct RaySample {
   }
 };
 
-// Per-thread scratch: the segment method (stateful between prepare and evaluate) and the
-// interval buffer, reused so that the hot path allocates nothing.
-struct TraceState {
-  // The segment method behind the piecewise splitter (plain polynomials pass straight through).
-  std::unique_ptr<airlight::PiecewiseMethod> method;
-  std::vector<shadows::Interval> intervals;
+// Per-thread scratch of trace() and trace_packet(): the segment method (stateful between
+// prepare and evaluate) and the buffers reused so that the hot path allocates nothing. Its
+// contents are the integrator's (renderer/src/trace_state.hpp); callers make one with
+// Integrator::make_state() per thread and read the per-light statistics of the last call.
+struct TraceScratch;
+class TraceState {
+ public:
+  TraceState();
+  ~TraceState();
+  TraceState(TraceState&&) noexcept;
+  TraceState& operator=(TraceState&&) noexcept;
   // Per light, written by trace() for the last ray: the lit fraction of [0, t_s] (of its
   // length; of the angle it subtends at the light when the ray escapes) and the number of
   // shadow boundaries inside (0, t_s).
-  std::vector<double> lit_fraction;
-  std::vector<int> shadow_boundaries;
-  std::vector<double> pixel_sums;  // render()'s per-block sums of packet_lit_fraction / packet_boundaries
-  // Lanes of the batched segment evaluation: (σt, t0, t1) in, A out.
-  std::vector<double> lane_sigma, lane_t0, lane_t1, lane_out;
-  // trace_packet(): the intervals of each ray of the packet, and per ray i and light l the
-  // lit fraction and boundary count at [i · lights + l].
-  std::array<std::vector<shadows::Interval>, shadows::RayScene::packet_size> packet_intervals;
-  std::vector<double> packet_lit_fraction;
-  std::vector<int> packet_boundaries;
-  std::vector<char> packet_blocked;  // surface shadow rays, [i · lights + l]
-  // trace_packet() with the closed form and plain polynomials: the lanes of all the packet's
-  // rays for one light in one SIMD batch.
-  airlight::ClosedFormRayBatch ray_batch;
-  std::vector<std::size_t> ray_lane_start;
+  const std::vector<double>& lit_fraction() const;
+  const std::vector<int>& shadow_boundaries() const;
+  // The same for trace_packet(), per ray i and light l at [i · lights + l].
+  const std::vector<double>& packet_lit_fraction() const;
+  const std::vector<int>& packet_boundaries() const;
+
+  std::unique_ptr<TraceScratch> scratch;  // the integrator's, opaque outside it
 };
 
 class Integrator {
@@ -132,7 +129,7 @@ class Integrator {
   // trace() for up to shadows::RayScene::packet_size rays at once (out[i] for rays[i]), with
   // the primary rays, the shadow-volume queries and the surface's shadow rays traced as Embree
   // packets (coherent rays, such as a 4×4 pixel block's, share the traversal); the per-light
-  // statistics go to state.packet_lit_fraction / packet_boundaries. Equal to trace() ray by
+  // statistics go to state.packet_lit_fraction() / packet_boundaries(). Equal to trace() ray by
   // ray except where Embree's packet and single-ray kernels differ within single precision
   // (rays grazing an edge); for a given set of rays the result is always the same.
   void trace_packet(const shadows::Ray* rays, int n, TraceState& state, RaySample* out) const;
