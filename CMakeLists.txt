@@ -109,8 +109,8 @@ endif()
 configure_file(cli/src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/haze/version.hpp @ONLY)
 
 # ---------------------------------------------------------------------------
-# Modules (dependencies point one way: base <- airlight <- methods, shadows <- renderer <- cli;
-# images <- renderer, fit)
+# Modules (dependencies point one way: base <- airlight <- methods <- renderer <- cli;
+# base <- shadows <- renderer; images <- renderer, fit; airlight <- fit <- cli)
 # ---------------------------------------------------------------------------
 add_subdirectory(base)
 add_subdirectory(images)

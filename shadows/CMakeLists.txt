@@ -4,5 +4,5 @@ file(GLOB HAZE_SHADOWS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 add_library(haze_shadows STATIC ${HAZE_SHADOWS_SOURCES})
 add_library(haze::shadows ALIAS haze_shadows)
 target_include_directories(haze_shadows PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(haze_shadows PUBLIC haze::base haze::airlight PRIVATE embree)
+target_link_libraries(haze_shadows PUBLIC haze::base PRIVATE embree)
 haze_target_defaults(haze_shadows)
