@@ -5,7 +5,7 @@ project(haze VERSION 0.1.0 LANGUAGES CXX)
 # Build options
 # ---------------------------------------------------------------------------
 option(HAZE_TESTS "Build the GoogleTest suite (ctest)" ON)
-option(HAZE_BENCHMARKS "Build the benchmark executables" ON)
+option(HAZE_FIT "Build haze fit (needs Ceres)" ON)
 option(HAZE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAZE_FUZZ "Build the libFuzzer harnesses tests/fuzz (clang; tools/fuzz builds and runs them)" OFF)
 
@@ -51,6 +51,9 @@ if(HAZE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  if(NOT HAZE_FIT)
+    message(FATAL_ERROR "haze: HAZE_FUZZ needs HAZE_FIT (four of the harnesses are haze::fit's readers)")
+  endif()
 endif()
 
 # ---------------------------------------------------------------------------
@@ -71,7 +74,9 @@ haze_require(CLI11 libcli11-dev)
 haze_require(nlohmann_json nlohmann-json3-dev)
 haze_require(tomlplusplus libtomlplusplus-dev)
 haze_require(CGAL libcgal-dev)
-haze_require(Ceres libceres-dev)
+if(HAZE_FIT)
+  haze_require(Ceres libceres-dev)
+endif()
 haze_require(Imath libopenexr-dev)
 haze_require(OpenEXR libopenexr-dev)
 find_package(Threads REQUIRED)
@@ -90,9 +95,6 @@ endif()
 if(HAZE_TESTS)
   haze_require(GTest libgtest-dev)
 endif()
-if(HAZE_BENCHMARKS)
-  haze_require(benchmark libbenchmark-dev)
-endif()
 
 # ---------------------------------------------------------------------------
 # Version header
@@ -107,20 +109,26 @@ endif()
 configure_file(cli/src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/haze/version.hpp @ONLY)
 
 # ---------------------------------------------------------------------------
-# Modules (dependencies point one way: airlight <- methods, shadows <- renderer <- cli)
+# Modules (dependencies point one way: base <- airlight <- methods <- renderer <- cli;
+# base <- shadows <- renderer; images <- renderer, fit; airlight <- fit <- cli)
 # ---------------------------------------------------------------------------
+add_subdirectory(base)
+add_subdirectory(images)
 add_subdirectory(airlight)
 add_subdirectory(methods)
 add_subdirectory(shadows)
 add_subdirectory(renderer)
-add_subdirectory(fit)
+if(HAZE_FIT)
+  add_subdirectory(fit)
+endif()
 add_subdirectory(cli)
 
 if(HAZE_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-# Fuzzing entry points, harnesses (HAZE_FUZZ) and their regression test (HAZE_TESTS).
-if(HAZE_TESTS OR HAZE_FUZZ)
+# Fuzzing entry points, harnesses (HAZE_FUZZ) and their regression test (HAZE_TESTS). Four of
+# the six harnesses are haze::fit's readers, so they need HAZE_FIT.
+if((HAZE_TESTS OR HAZE_FUZZ) AND HAZE_FIT)
   add_subdirectory(tests/fuzz)
 endif()

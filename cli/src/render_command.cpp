@@ -17,7 +17,7 @@
 #include "haze/methods/registry.hpp"
 #include "haze/renderer/image_io.hpp"
 #include "haze/renderer/partial.hpp"
-#include "haze/renderer/image_plugin.hpp"
+#include "haze/images/plugin.hpp"
 #include "haze/renderer/render.hpp"
 
 namespace {

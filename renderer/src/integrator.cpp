@@ -15,6 +15,7 @@
 #include "haze/renderer/methods.hpp"
 #include "haze/renderer/partial.hpp"
 #include "haze/renderer/render.hpp"
+#include "trace_state.hpp"
 
 namespace haze::renderer {
 
@@ -105,9 +106,9 @@ Integrator::Integrator(const Scene& scene, const std::vector<shadows::TriangleMe
   m_shadows = shadows::make_shadow_method(shadow_name, m_rays, meshes, lights);
   const Camera& c = scene.camera;
   m_eye = c.position;
-  m_forward = al::normalized(c.look_at - c.position);
-  m_right = al::normalized(al::cross(m_forward, c.up));
-  m_up = al::cross(m_right, m_forward);
+  m_forward = haze::normalized(c.look_at - c.position);
+  m_right = haze::normalized(haze::cross(m_forward, c.up));
+  m_up = haze::cross(m_right, m_forward);
   m_tan_half = std::tan(0.5 * c.vfov * std::numbers::pi / 180);
 }
 
@@ -116,16 +117,26 @@ Ray Integrator::camera_ray(double x, double y) const {
   const double aspect = static_cast<double>(c.width) / c.height;
   const double sx = (2 * x / c.width - 1) * m_tan_half * aspect;
   const double sy = (1 - 2 * y / c.height) * m_tan_half;
-  return Ray{m_eye, al::normalized(m_forward + sx * m_right + sy * m_up)};
+  return Ray{m_eye, haze::normalized(m_forward + sx * m_right + sy * m_up)};
 }
 
+TraceState::TraceState() : scratch(std::make_unique<TraceScratch>()) {}
+TraceState::~TraceState() = default;
+TraceState::TraceState(TraceState&&) noexcept = default;
+TraceState& TraceState::operator=(TraceState&&) noexcept = default;
+const std::vector<double>& TraceState::lit_fraction() const { return scratch->lit_fraction; }
+const std::vector<int>& TraceState::shadow_boundaries() const { return scratch->shadow_boundaries; }
+const std::vector<double>& TraceState::packet_lit_fraction() const { return scratch->packet_lit_fraction; }
+const std::vector<int>& TraceState::packet_boundaries() const { return scratch->packet_boundaries; }
+
 TraceState Integrator::make_state() const {
-  TraceState s;
+  TraceState state;
+  TraceScratch& s = *state.scratch;
   if (m_factory) s.method = std::make_unique<al::PiecewiseMethod>(m_factory);
   s.intervals.reserve(64);
   s.lit_fraction.assign(m_scene.lights.size(), 0.0);
   s.shadow_boundaries.assign(m_scene.lights.size(), 0);
-  return s;
+  return state;
 }
 
 Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit, const char* blocked) const {
@@ -139,19 +150,19 @@ Rgb Integrator::surface_term(const Ray& ray, const shadows::Hit& hit, const char
   const Object& object = m_scene.objects[hit.object];
   const Vec3 x = ray.origin + hit.t * ray.dir;
   // Two-sided surfaces: the normal faces the eye.
-  const Vec3 n = al::dot(hit.normal, ray.dir) > 0 ? -1.0 * hit.normal : hit.normal;
+  const Vec3 n = haze::dot(hit.normal, ray.dir) > 0 ? -1.0 * hit.normal : hit.normal;
   Rgb reflected{0, 0, 0};
   for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
     const PointLight& light = m_scene.lights[li];
     const Vec3 to_light = light.position - x;
-    const double d = al::length(to_light);
+    const double d = haze::length(to_light);
     if (!(d > 0)) continue;
     const Vec3 wi = (1.0 / d) * to_light;
-    const double cos_i = al::dot(n, wi);
+    const double cos_i = haze::dot(n, wi);
     if (cos_i <= 0) continue;
     if (blocked ? blocked[li] : m_rays.segment_occluded(light.position, x)) continue;
     // ς = axis·(x - light)/d, the direction in which the light emits towards x.
-    const double D = light.distribution(-al::dot(light.axis, wi));
+    const double D = light.distribution(-haze::dot(light.axis, wi));
     for (int c = 0; c < 3; ++c)
       reflected[c] += object.albedo[c] / std::numbers::pi * cos_i * light.intensity[c] * D *
                       std::exp(-sigma_t[c] * d) / (d * d);
@@ -180,21 +191,21 @@ void Integrator::add_medium(const Ray& ray, std::size_t li,
   // One prepare per (ray, light), shared by intervals and channels.
   const al::RayLightGeometry g =
       al::ray_light_geometry(ray.origin, ray.dir, light.position, light.axis);
-  state.method->prepare(g, medium.phase, light.distribution);
+  state.scratch->method->prepare(g, medium.phase, light.distribution);
   // One batch for every (distinct σt of a lit channel, lit interval) pair: SIMD lanes of
   // the closed form (batch.hpp), equal to per-interval evaluate() up to rounding.
-  state.lane_sigma.clear();
-  state.lane_t0.clear();
-  state.lane_t1.clear();
+  state.scratch->lane_sigma.clear();
+  state.scratch->lane_t0.clear();
+  state.scratch->lane_t1.clear();
   for (int k = 0; k < groups.count; ++k)
     for (const auto& iv : intervals) {
-      state.lane_sigma.push_back(groups.distinct[k]);
-      state.lane_t0.push_back(iv.t0);
-      state.lane_t1.push_back(iv.t1);
+      state.scratch->lane_sigma.push_back(groups.distinct[k]);
+      state.scratch->lane_t0.push_back(iv.t0);
+      state.scratch->lane_t1.push_back(iv.t1);
     }
-  state.lane_out.resize(state.lane_sigma.size());
-  state.method->evaluate_batch(state.lane_sigma, state.lane_t0, state.lane_t1, state.lane_out);
-  groups.accumulate(state.lane_out.data(), intervals.size(), medium, light, s.medium);
+  state.scratch->lane_out.resize(state.scratch->lane_sigma.size());
+  state.scratch->method->evaluate_batch(state.scratch->lane_sigma, state.scratch->lane_t0, state.scratch->lane_t1, state.scratch->lane_out);
+  groups.accumulate(state.scratch->lane_out.data(), intervals.size(), medium, light, s.medium);
 }
 
 void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
@@ -208,12 +219,12 @@ void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
   if (groups.count == 0) return;
   const al::CosinePolynomial& phase = medium.phase.pieces()[0].poly;
   const al::CosinePolynomial& distribution = light.distribution.pieces()[0].poly;
-  al::ClosedFormRayBatch& batch = state.ray_batch;
+  al::ClosedFormRayBatch& batch = state.scratch->ray_batch;
   batch.clear();
-  state.ray_lane_start.assign(static_cast<std::size_t>(n), 0);
+  state.scratch->ray_lane_start.assign(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
     const std::vector<shadows::Interval>& iv = *intervals[i];
-    state.ray_lane_start[i] = batch.lanes();
+    state.scratch->ray_lane_start[i] = batch.lanes();
     if (iv.empty()) continue;
     const int r = batch.add_ray(
         al::ray_light_geometry(rays[i].origin, rays[i].dir, light.position, light.axis), phase,
@@ -224,7 +235,7 @@ void Integrator::add_medium_packet(const Ray* rays, int n, std::size_t li,
   const std::span<const double> a_out = batch.evaluate();
   for (int i = 0; i < n; ++i)
     if (!intervals[i]->empty())
-      groups.accumulate(a_out.data() + state.ray_lane_start[i], intervals[i]->size(), medium, light,
+      groups.accumulate(a_out.data() + state.scratch->ray_lane_start[i], intervals[i]->size(), medium, light,
                         out[i].medium);
 }
 
@@ -235,10 +246,10 @@ RaySample Integrator::trace(const Ray& ray, TraceState& state) const {
   s.z = t_s;
   for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
     const Vec3 light = m_scene.lights[li].position;
-    m_shadows->lit_intervals(ray, light, t_s, state.intervals);
-    if (li < state.lit_fraction.size())
-      shadow_stats(ray, light, t_s, state.intervals, state.lit_fraction[li], state.shadow_boundaries[li]);
-    add_medium(ray, li, state.intervals, state, s);
+    m_shadows->lit_intervals(ray, light, t_s, state.scratch->intervals);
+    if (li < state.scratch->lit_fraction.size())
+      shadow_stats(ray, light, t_s, state.scratch->intervals, state.scratch->lit_fraction[li], state.scratch->shadow_boundaries[li]);
+    add_medium(ray, li, state.scratch->intervals, state, s);
   }
   s.surface = surface_term(ray, hit);
   return s;
@@ -256,19 +267,19 @@ void Integrator::trace_packet(const Ray* rays, int n, TraceState& state, RaySamp
     out[i].z = t_s[i];
   }
   const std::size_t lights = m_scene.lights.size();
-  state.packet_lit_fraction.resize(P * lights);
-  state.packet_boundaries.resize(P * lights);
+  state.scratch->packet_lit_fraction.resize(P * lights);
+  state.scratch->packet_boundaries.resize(P * lights);
   std::vector<shadows::Interval>* outs[P];
-  for (int i = 0; i < n; ++i) outs[i] = &state.packet_intervals[i];
+  for (int i = 0; i < n; ++i) outs[i] = &state.scratch->packet_intervals[i];
   // Per ray i and light l: the surface point's shadow ray is blocked (surface_term's test,
   // traced as a packet), at [i · lights + l].
-  state.packet_blocked.resize(P * lights);
+  state.scratch->packet_blocked.resize(P * lights);
   for (std::size_t li = 0; li < lights; ++li) {
     const PointLight& light = m_scene.lights[li];
     m_shadows->lit_intervals_packet(rays, t_s, n, light.position, outs);
     for (int i = 0; i < n; ++i)
-      shadow_stats(rays[i], light.position, t_s[i], *outs[i], state.packet_lit_fraction[i * lights + li],
-                   state.packet_boundaries[i * lights + li]);
+      shadow_stats(rays[i], light.position, t_s[i], *outs[i], state.scratch->packet_lit_fraction[i * lights + li],
+                   state.scratch->packet_boundaries[i * lights + li]);
     // The closed form on plain polynomials: one SIMD batch over all the packet's rays.
     if (m_closed_form && m_scene.medium.phase.is_polynomial() && light.distribution.is_polynomial())
       add_medium_packet(rays, n, li, outs, state, out);
@@ -286,10 +297,10 @@ void Integrator::trace_packet(const Ray* rays, int n, TraceState& state, RaySamp
                                       dirs[i], t_far[i]);
     }
     m_rays.occluded_packet(light.position, dirs, t_far, n, hit_blocked);
-    for (int i = 0; i < n; ++i) state.packet_blocked[i * lights + li] = hit_blocked[i];
+    for (int i = 0; i < n; ++i) state.scratch->packet_blocked[i * lights + li] = hit_blocked[i];
   }
   for (int i = 0; i < n; ++i)
-    out[i].surface = surface_term(rays[i], hits[i], state.packet_blocked.data() + i * lights);
+    out[i].surface = surface_term(rays[i], hits[i], state.scratch->packet_blocked.data() + i * lights);
 }
 
 RaySample Integrator::trace_mc(const Ray& ray, std::mt19937_64& rng) const {
@@ -304,8 +315,8 @@ RaySample Integrator::trace_mc(const Ray& ray, std::mt19937_64& rng) const {
   const double sigma_bar = (sigma_t[0] + sigma_t[1] + sigma_t[2]) / 3;
   for (const PointLight& light : m_scene.lights) {
     const Vec3 w = light.position - ray.origin;
-    const double x_h = al::dot(w, ray.dir);
-    const double h = std::max(al::length(w - x_h * ray.dir), 1e-9 * std::max(1.0, al::length(w)));
+    const double x_h = haze::dot(w, ray.dir);
+    const double h = std::max(haze::length(w - x_h * ray.dir), 1e-9 * std::max(1.0, haze::length(w)));
     const double th_a = std::atan2(-x_h, h);
     const double th_b = std::isinf(t_s) ? std::numbers::pi / 2 : std::atan2(t_s - x_h, h);
     // Equiangular pdf in t: h / ((θb - θa)(h² + (t - x_h)²)).
@@ -324,13 +335,13 @@ RaySample Integrator::trace_mc(const Ray& ray, std::mt19937_64& rng) const {
       if (!(t >= 0 && t <= t_s) || std::isinf(t)) return;
       const Vec3 x = ray.origin + t * ray.dir;
       const Vec3 q = x - light.position;
-      const double d = al::length(q);
+      const double d = haze::length(q);
       if (!(d > 0)) return;
       if (m_rays.segment_occluded(light.position, x)) return;
       const Vec3 w_in = (1.0 / d) * q;
-      const double mu = -al::dot(w_in, ray.dir);
+      const double mu = -haze::dot(w_in, ray.dir);
       const double pd = pdf_equiangular(t) + pdf_distance(t);
-      const double angular = medium.phase(mu) * light.distribution(al::dot(light.axis, w_in));
+      const double angular = medium.phase(mu) * light.distribution(haze::dot(light.axis, w_in));
       for (int c = 0; c < 3; ++c)
         s.medium[c] += medium.sigma_s[c] * light.intensity[c] * angular *
                        std::exp(-sigma_t[c] * (t + d)) / (d * d) / pd;
@@ -453,7 +464,7 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
     const int tx = tile_index % tiles_x, ty = tile_index / tiles_x;
     const int x_lo = w.x0 + tx * tile, x_hi = std::min(w.x1, x_lo + tile);
     const int y_lo = w.y0 + ty * tile, y_hi = std::min(w.y1, y_lo + tile);
-    std::vector<double>& light_sums = state.pixel_sums;  // [pixel of the block][2 · lights]
+    std::vector<double>& light_sums = state.scratch->pixel_sums;  // [pixel of the block][2 · lights]
     for (int by = y_lo / block * block; by < y_hi; by += block) {
       if (cancelled()) return;  // the tile stays unfinished
       for (int bx = x_lo / block * block; bx < x_hi; bx += block) {
@@ -478,8 +489,8 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
           for (int r = 0; r < n; ++r) {
             acc[r].add(samples[r]);
             for (std::size_t i = 0; i < lights; ++i) {
-              light_sums[(r * lights + i) * 2] += state.packet_lit_fraction[r * lights + i];
-              light_sums[(r * lights + i) * 2 + 1] += state.packet_boundaries[r * lights + i];
+              light_sums[(r * lights + i) * 2] += state.scratch->packet_lit_fraction[r * lights + i];
+              light_sums[(r * lights + i) * 2 + 1] += state.scratch->packet_boundaries[r * lights + i];
             }
           }
         }

@@ -32,7 +32,7 @@ using nlohmann::json;
 
 struct Segment {
   std::string id;
-  al::Vec3 eye, dir, light, axis{0, 0, 1};
+  haze::Vec3 eye, dir, light, axis{0, 0, 1};
   double t0 = 0, t1 = std::numeric_limits<double>::infinity();
   double intensity = 1, sigma_s = 0, sigma_a = 0;
   al::CosinePolynomial phase = al::phase::isotropic();
@@ -41,7 +41,7 @@ struct Segment {
   int order = 0;
 };
 
-al::Vec3 vec(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+haze::Vec3 vec(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
 
 al::CosinePolynomial polynomial(const json& j, bool is_phase) {
   if (j.is_string()) {
@@ -72,7 +72,7 @@ std::vector<Segment> load(const std::string& name) {
     if (q.contains("t1") && !q["t1"].is_string()) s.t1 = q["t1"].get<double>();
     const json& l = q["light"];
     s.light = vec(l["position"]);
-    if (l.contains("axis")) s.axis = al::normalized(vec(l["axis"]));
+    if (l.contains("axis")) s.axis = haze::normalized(vec(l["axis"]));
     s.intensity = l.value("intensity", 1.0);
     if (l.contains("distribution")) s.distribution = polynomial(l["distribution"], false);
     const json& m = q["medium"];
@@ -258,11 +258,7 @@ TEST(Segments, ClosedFormOlverLevelsEachMeetTheGates) {
       const al::SegmentEnds ends = al::segment_ends(g, st, s.t0, s.t1);
       const double sum = al::trig_moment_sum(ends, gamma, scratch, ws, route);
       if (route != al::MomentRoute::olver) continue;
-      int level = -1;
-      for (const auto& e : ws.per_h)
-        if (e.valid)
-          for (int l = levels - 1; l >= 0; --l)
-            if (e.level[l].solved) level = l;
+      const int level = ws.olver_level();
       ASSERT_GE(level, 0) << s.id;
       const double L = s.sigma_s * s.intensity * std::exp(ends.log_prefactor) * sum;
       const double err = L == s.ref ? 0.0 : std::abs(L - s.ref) / (std::abs(s.ref) + 1e-3 * s.bound);
