@@ -107,9 +107,11 @@ endif()
 configure_file(cli/src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/haze/version.hpp @ONLY)
 
 # ---------------------------------------------------------------------------
-# Modules (dependencies point one way: airlight <- methods, shadows <- renderer <- cli)
+# Modules (dependencies point one way: airlight <- input, methods, shadows <- renderer <- cli;
+# airlight, input <- fit)
 # ---------------------------------------------------------------------------
 add_subdirectory(airlight)
+add_subdirectory(input)
 add_subdirectory(methods)
 add_subdirectory(shadows)
 add_subdirectory(renderer)

@@ -4,7 +4,7 @@ add_library(haze_renderer STATIC ${HAZE_RENDERER_SOURCES})
 add_library(haze::renderer ALIAS haze_renderer)
 target_include_directories(haze_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(haze_renderer
-  PUBLIC haze::airlight haze::methods haze::shadows haze::images
+  PUBLIC haze::airlight haze::input haze::methods haze::shadows haze::images
   PRIVATE embree TBB::tbb CGAL::CGAL tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 haze_target_defaults(haze_renderer)
 

@@ -10,6 +10,7 @@
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
+#include "haze/input/limits.hpp"
 #include "haze/methods/registry.hpp"
 
 namespace {
@@ -18,7 +19,7 @@ using nlohmann::json;
 namespace al = haze::airlight;
 
 // Highest polynomial order a query may ask for (each of phase and light).
-constexpr int max_order = 1024;
+constexpr int max_order = haze::input::max_order;
 
 struct QueryError : std::runtime_error {
   using std::runtime_error::runtime_error;

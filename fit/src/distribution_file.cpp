@@ -167,7 +167,7 @@ DistributionFile parse_distribution_file(std::string_view bytes, const std::stri
       if (!piece.is_object() || !piece.contains("from") || !piece.contains("to") || !piece.contains("legendre") ||
           !piece["from"].is_number() || !piece["to"].is_number() || !piece["legendre"].is_array() ||
           piece["legendre"].empty() ||
-          piece["legendre"].size() > 1025)  // order 1024, airlight's limit
+          piece["legendre"].size() > static_cast<std::size_t>(max_distribution_order) + 1)
         throw ParseError(path, 1, 1, "expected pieces {\"from\": number, \"to\": number, \"legendre\": [numbers]} got '" +
                                          quote_for_message(piece.dump()) + "'");
       DistributionFile::Piece p;

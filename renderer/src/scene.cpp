@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
@@ -12,66 +11,26 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "haze/input/diagnostics.hpp"
+#include "haze/input/files.hpp"
+
 namespace haze::renderer {
 
 namespace {
 
 namespace al = haze::airlight;
 
-// Collects errors with their positions; formats them as file:line:col, the line and a caret.
-class Diagnostics {
+// "in [0, 1024]": the orders and exponents a scene may give.
+const std::string order_range = "in [0, " + std::to_string(max_polynomial_order) + "]";
+
+// input::Diagnostics with toml++'s positions.
+class Diagnostics : public input::Diagnostics {
  public:
-  Diagnostics(std::string_view text, std::string file) : m_file(std::move(file)) {
-    std::size_t start = 0;
-    while (start <= text.size()) {
-      const std::size_t end = text.find('\n', start);
-      std::string_view line = text.substr(start, end == std::string_view::npos ? end : end - start);
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-      m_lines.emplace_back(line);
-      if (end == std::string_view::npos) break;
-      start = end + 1;
-    }
-  }
-
+  using input::Diagnostics::Diagnostics;
   void error(const toml::source_position& at, std::string message) {
-    m_errors.push_back({at.line, at.column, std::move(message)});
+    input::Diagnostics::error({at.line, at.column}, std::move(message));
   }
-  void error(const toml::source_region& at, std::string message) {
-    error(at.begin, std::move(message));
-  }
-
-  bool any() const { return !m_errors.empty(); }
-
-  std::string report() const {
-    auto sorted = m_errors;
-    std::stable_sort(sorted.begin(), sorted.end(), [](const Entry& a, const Entry& b) {
-      return a.line != b.line ? a.line < b.line : a.column < b.column;
-    });
-    std::string out;
-    for (const Entry& e : sorted) {
-      if (!out.empty()) out += '\n';
-      out += m_file + ":" + std::to_string(e.line) + ":" + std::to_string(e.column) +
-             ": error: " + e.message;
-      if (e.line >= 1 && e.line <= m_lines.size()) {
-        const std::string& line = m_lines[e.line - 1];
-        out += '\n' + line + '\n';
-        // Keep tabs so the caret lines up under the column.
-        for (std::size_t i = 0; i + 1 < e.column && i < line.size(); ++i)
-          out += line[i] == '\t' ? '\t' : ' ';
-        out += '^';
-      }
-    }
-    return out;
-  }
-
- private:
-  struct Entry {
-    std::uint32_t line, column;
-    std::string message;
-  };
-  std::string m_file;
-  std::vector<std::string> m_lines;
-  std::vector<Entry> m_errors;
+  void error(const toml::source_region& at, std::string message) { error(at.begin, std::move(message)); }
 };
 
 // "a string", "an array of 2 values", ... for "got ..." in messages.
@@ -446,7 +405,7 @@ class SceneParser {
       if (order && tol) {
         m_diag.error(tol->source(), path + ": expected either order or tol with hg, not both");
       } else if (order) {
-        const auto o = integer(*order, r.key_path("order"), 0, 1024, "in [0, 1024]");
+        const auto o = integer(*order, r.key_path("order"), 0, max_polynomial_order, order_range);
         if (g && o) {
           m.phase = al::phase::henyey_greenstein(*g, static_cast<int>(*o));
           m.phase_name = "hg " + format(*g) + " order " + std::to_string(*o);
@@ -499,7 +458,7 @@ class SceneParser {
                                  kind + "\" with a \"" + key + "\" array)";
     std::string text;
     try {
-      text = detail::read_file_limited(file, max_scene_file_bytes);
+      text = input::read_file_limited(file, max_scene_file_bytes);
     } catch (const std::exception& e) {
       m_diag.error(n.source(), path + ": " + e.what() + expected);
       return std::nullopt;
@@ -546,7 +505,7 @@ class SceneParser {
       if (cutoff) {
         // ς^n on [cutoff, 1], zero below: a one-sided spot (cutoff 0) or a sharp cone, split
         // exactly where the view ray crosses it.
-        const auto e = integer(*spot, r.key_path("spot"), 0, 1024, "in [0, 1024]");
+        const auto e = integer(*spot, r.key_path("spot"), 0, max_polynomial_order, order_range);
         const auto* c = cutoff->as_floating_point();
         const auto* ci = cutoff->as_integer();
         const double cv = c ? c->get() : ci ? static_cast<double>(ci->get()) : 2.0;
@@ -556,7 +515,7 @@ class SceneParser {
           l.distribution = al::distribution::compact_spot(static_cast<int>(*e), cv);
           l.distribution_name = "spot " + std::to_string(*e) + " cut at " + std::to_string(cv);
         }
-      } else if (auto e = integer(*spot, r.key_path("spot"), 0, 1024, "in [0, 1024], even")) {
+      } else if (auto e = integer(*spot, r.key_path("spot"), 0, max_polynomial_order, order_range + ", even")) {
         if (*e % 2 != 0)
           m_diag.error(spot->source(), r.key_path("spot") + ": expected an even exponent (ς^n with n odd is negative behind the light; add cutoff = 0 for a one-sided spot), got " + std::to_string(*e));
         else {
@@ -743,7 +702,7 @@ Scene parse_scene(std::string_view text, const std::string& source_name,
 Scene load_scene(const std::filesystem::path& file) {
   std::string text;
   try {
-    text = detail::read_file_limited(file, max_scene_file_bytes);
+    text = input::read_file_limited(file, max_scene_file_bytes);
   } catch (const std::exception&) {
     std::error_code ec;
     if (std::filesystem::is_regular_file(file, ec) &&
@@ -759,26 +718,6 @@ Scene load_scene(const std::filesystem::path& file) {
 }
 
 namespace detail {
-
-std::string read_file_limited(const std::filesystem::path& file, std::uintmax_t max_bytes) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(file, ec);
-  if (ec || !std::filesystem::exists(status)) throw std::runtime_error("cannot open \"" + file.string() + "\"");
-  // Checked before reading, so that a device (/dev/zero) or a huge file is not read at all.
-  if (!std::filesystem::is_regular_file(status))
-    throw std::runtime_error("\"" + file.string() + "\" is not a regular file");
-  const std::uintmax_t size = std::filesystem::file_size(file, ec);
-  if (ec) throw std::runtime_error("cannot open \"" + file.string() + "\"");
-  if (size > max_bytes)
-    throw std::runtime_error("\"" + file.string() + "\" is " + std::to_string(size) + " bytes, above the limit of " +
-                             std::to_string(max_bytes) + " bytes");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open \"" + file.string() + "\"");
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  return text;
-}
 
 FitFile parse_fit_file(std::string_view text, bool phase) {
   const char* kind = phase ? "phase_function" : "light_distribution";

@@ -27,6 +27,7 @@
 #include "haze/airlight/piecewise.hpp"
 #include "haze/fit/fit.hpp"
 #include "haze/fit/profile.hpp"
+#include "haze/input/limits.hpp"
 
 namespace haze::fit {
 
@@ -77,7 +78,7 @@ DistributionFile parse_distribution_file(std::string_view bytes, const std::stri
 
 // Highest Legendre order of a distribution file, the highest `haze fit` writes and the highest
 // a scene or `haze airlight` accepts.
-inline constexpr int max_distribution_order = 1024;
+inline constexpr int max_distribution_order = input::max_order;
 
 // The file's function as an airlight CosinePolynomial: D(ς) = Σ b_n P_n for a light (scale by
 // watt_per_sr for the intensity), Φ(μ) with its 1/(4π) included (c_n = a_n/(4π)) for a phase

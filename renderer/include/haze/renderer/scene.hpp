@@ -13,6 +13,7 @@
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/piecewise.hpp"
 #include "haze/airlight/vec3.hpp"
+#include "haze/input/limits.hpp"
 #include "haze/shadows/ray_scene.hpp"
 
 namespace haze::renderer {
@@ -29,7 +30,7 @@ inline constexpr long long max_image_pixels = 1LL << 26;
 // Triangles of all objects together (16.8 M; a sphere with the most segments, 4096, fits).
 inline constexpr std::size_t max_scene_triangles = std::size_t{1} << 24;
 // Highest polynomial order of a phase function or light distribution (coefficients − 1).
-inline constexpr int max_polynomial_order = 1024;
+inline constexpr int max_polynomial_order = input::max_order;
 // Largest scene file and distribution file (`haze fit` output) read, in bytes (64 MiB).
 inline constexpr std::uintmax_t max_scene_file_bytes = std::uintmax_t{64} << 20;
 // Largest mesh file read, in bytes (2 GiB: an ASCII OBJ of about max_scene_triangles).
@@ -124,9 +125,6 @@ Scene parse_scene(std::string_view text, const std::string& source_name,
 std::vector<shadows::TriangleMesh> scene_meshes(const Scene& scene);
 
 namespace detail {
-// The bytes of a regular file of at most `max_bytes`. Throws std::runtime_error with a one-line
-// reason (cannot open, not a regular file, larger than the limit).
-std::string read_file_limited(const std::filesystem::path& file, std::uintmax_t max_bytes);
 // The coefficients of a distribution file written by `haze fit` (JSON text): "legendre_a" of a
 // phase function (`phase`) or "legendre_b" of a light, at most max_polynomial_order + 1 of
 // them, and the light's "intensity": {"watt_per_sr": I} (0 for a phase). Throws
