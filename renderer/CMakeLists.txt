@@ -5,7 +5,7 @@ add_library(haze::renderer ALIAS haze_renderer)
 target_include_directories(haze_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(haze_renderer
   PUBLIC haze::airlight haze::input haze::methods haze::shadows haze::images
-  PRIVATE embree TBB::tbb CGAL::CGAL tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  PRIVATE embree TBB::tbb CGAL::CGAL tomlplusplus::tomlplusplus)
 haze_target_defaults(haze_renderer)
 
 # Image files: OpenImageIO is called only from the module haze_oiio.so, which the loader

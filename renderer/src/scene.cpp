@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -12,7 +11,9 @@
 #include <toml++/toml.h>
 
 #include "haze/input/diagnostics.hpp"
+#include "haze/input/distribution_file.hpp"
 #include "haze/input/files.hpp"
+#include "haze/input/parse_error.hpp"
 
 namespace haze::renderer {
 
@@ -378,7 +379,7 @@ class SceneParser {
     }
     if (file) {
       if (auto f = fit_file(*file, r.key_path("file"), true)) {
-        m.phase = al::phase::legendre(f->legendre);
+        m.phase = input::to_cosine_polynomial(*f);
         m.phase_name = "file " + file->as_string()->get();
       }
       static constexpr std::string_view used[] = {"file"};
@@ -444,29 +445,33 @@ class SceneParser {
     r.finish(keys, "[medium]");
   }
 
-  // A file written by `haze fit` (see detail::parse_fit_file), relative to the scene's folder.
-  std::optional<detail::FitFile> fit_file(const toml::node& n, const std::string& path, bool phase) {
+  // A file written by `haze fit` (read by input::parse_distribution_file), relative to the
+  // scene's folder.
+  std::optional<input::DistributionFile> fit_file(const toml::node& n, const std::string& path, bool phase) {
     auto* s = n.as_string();
     if (!s) {
       fail(n, path, "a file name (a string)");
       return std::nullopt;
     }
     const std::filesystem::path file = m_base / s->get();
-    const char* kind = phase ? "phase_function" : "light_distribution";
-    const char* key = phase ? "legendre_a" : "legendre_b";
-    const std::string expected = std::string("; expected a file written by haze fit (\"kind\": \"") +
-                                 kind + "\" with a \"" + key + "\" array)";
     std::string text;
     try {
       text = input::read_file_limited(file, max_scene_file_bytes);
     } catch (const std::exception& e) {
-      m_diag.error(n.source(), path + ": " + e.what() + expected);
+      const char* kind = phase ? "phase_function" : "light_distribution";
+      const char* key = phase ? "legendre_a" : "legendre_b";
+      m_diag.error(n.source(), path + ": " + e.what() + "; expected a file written by haze fit (\"kind\": \"" + kind +
+                                   "\" with a \"" + key + "\" array)");
       return std::nullopt;
     }
     try {
-      return detail::parse_fit_file(text, phase);
-    } catch (const std::exception& e) {
-      m_diag.error(n.source(), path + ": cannot read \"" + file.string() + "\": " + e.what() + expected);
+      return input::parse_distribution_file(text, file.string(),
+                                            phase ? input::DistributionKind::phase : input::DistributionKind::light);
+    } catch (const input::ParseError& e) {
+      const bool at = e.line() > 1 || e.column() > 1;  // 1:1: a missing or malformed field
+      m_diag.error(n.source(), path + ": cannot read \"" + file.string() + "\"" +
+                                   (at ? " at line " + std::to_string(e.line()) + ", column " + std::to_string(e.column()) : "") +
+                                   ": " + e.message());
       return std::nullopt;
     }
   }
@@ -529,8 +534,7 @@ class SceneParser {
         l.distribution_name = "legendre order " + std::to_string(c->size() - 1);
       }
     } else if (auto f = fit_file(*file, r.key_path("file"), false)) {
-      l.distribution = f->pieces.empty() ? al::distribution::legendre(f->legendre)
-                                         : al::PiecewiseCosine::from_pieces(f->pieces);
+      l.distribution = input::to_piecewise_cosine(*f);
       l.distribution_name = "file " + file->as_string()->get();
       m_file_intensity = f->watt_per_sr;
     }
@@ -716,58 +720,6 @@ Scene load_scene(const std::filesystem::path& file) {
   }
   return parse_scene(text, file.string(), file.parent_path());
 }
-
-namespace detail {
-
-FitFile parse_fit_file(std::string_view text, bool phase) {
-  const char* kind = phase ? "phase_function" : "light_distribution";
-  const char* key = phase ? "legendre_a" : "legendre_b";
-  const nlohmann::json j = nlohmann::json::parse(text);
-  if (!j.is_object() || j.value("kind", "") != kind)
-    throw std::runtime_error(std::string("\"kind\" is not \"") + kind + "\"");
-  FitFile f;
-  if (!phase && j.value("form", "legendre") == "compact") {
-    // haze fit --form compact: "pieces": [{"from", "to", "legendre"}, ...].
-    const auto p = j.find("pieces");
-    if (p == j.end() || !p->is_array() || p->empty()) throw std::runtime_error("no non-empty \"pieces\" array");
-    for (const auto& piece : *p) {
-      if (!piece.is_object() || !piece.contains("from") || !piece.contains("to") || !piece["from"].is_number() ||
-          !piece["to"].is_number() || !piece.contains("legendre") || !piece["legendre"].is_array() ||
-          piece["legendre"].empty() || piece["legendre"].size() > static_cast<std::size_t>(max_polynomial_order) + 1)
-        throw std::runtime_error("a piece that is not {\"from\": c0, \"to\": c1, \"legendre\": [at most " +
-                                 std::to_string(max_polynomial_order + 1) + " numbers]}");
-      std::vector<double> c;
-      for (const auto& x : piece["legendre"]) {
-        if (!x.is_number()) throw std::runtime_error("a piece's \"legendre\" holds a value that is not a number");
-        c.push_back(x.get<double>());
-      }
-      f.pieces.push_back({piece["from"].get<double>(), piece["to"].get<double>(),
-                          airlight::CosinePolynomial::from_legendre(c)});
-    }
-  }
-  if (f.pieces.empty()) {
-    const auto it = j.find(key);
-    if (it == j.end() || !it->is_array() || it->empty())
-      throw std::runtime_error(std::string("no non-empty \"") + key + "\" array");
-    if (it->size() > static_cast<std::size_t>(max_polynomial_order) + 1)
-      throw std::runtime_error(std::string("\"") + key + "\" has " + std::to_string(it->size()) +
-                               " coefficients, above the limit of " + std::to_string(max_polynomial_order + 1) +
-                               " (order " + std::to_string(max_polynomial_order) + ")");
-    for (const auto& x : *it) {
-      if (!x.is_number()) throw std::runtime_error(std::string("\"") + key + "\" holds a value that is not a number");
-      f.legendre.push_back(x.get<double>());
-    }
-  }
-  if (!phase) {
-    const auto i = j.find("intensity");
-    if (i == j.end() || !i->is_object() || !i->contains("watt_per_sr") || !(*i)["watt_per_sr"].is_number())
-      throw std::runtime_error("no \"intensity\": {\"watt_per_sr\": ...}");
-    f.watt_per_sr = (*i)["watt_per_sr"].get<double>();
-  }
-  return f;
-}
-
-}  // namespace detail
 
 std::vector<shadows::TriangleMesh> scene_meshes(const Scene& scene) {
   std::vector<shadows::TriangleMesh> out;

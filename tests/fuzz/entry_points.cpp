@@ -1,11 +1,14 @@
 #include "entry_points.hpp"
 
+#include <stdexcept>
 #include <string>
 
 #include "airlight_query.hpp"
 #include "haze/fit/distribution_file.hpp"
 #include "haze/fit/parse_error.hpp"
 #include "haze/fit/profile.hpp"
+#include "haze/input/distribution_file.hpp"
+#include "haze/input/parse_error.hpp"
 #include "haze/renderer/scene.hpp"
 
 namespace haze::fuzz {
@@ -43,11 +46,13 @@ void distribution_file(std::string_view bytes) {
     (void)fit::parse_distribution_file(bytes, "fuzz.json");
   } catch (const fit::ParseError&) {
   }
-  // The scene loader's reader reports any std::exception as a scene error at the file key.
-  for (bool phase : {false, true}) {
+  // As a scene reads it: of one kind, then as a function (invalid_argument for overlapping pieces,
+  // reported by the scene at its distribution key).
+  for (auto kind : {input::DistributionKind::light, input::DistributionKind::phase}) {
     try {
-      (void)renderer::detail::parse_fit_file(bytes, phase);
-    } catch (const std::exception&) {
+      (void)input::to_piecewise_cosine(input::parse_distribution_file(bytes, "fuzz.json", kind));
+    } catch (const input::ParseError&) {
+    } catch (const std::invalid_argument&) {
     }
   }
 }

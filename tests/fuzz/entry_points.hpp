@@ -20,9 +20,9 @@ void ies(std::string_view bytes);
 void ldt(std::string_view bytes);
 // CSV profile (parse_csv_profile).
 void csv_profile(std::string_view bytes);
-// A distribution file written by `haze fit`, through both of its readers: the fit module's
-// parse_distribution_file and the scene loader's detail::parse_fit_file (as a light and as a
-// phase).
+// A distribution file written by `haze fit`, through its one reader input::parse_distribution_file:
+// of any kind (as haze fit reads it back), and as a scene reads it, of one kind (light, then phase)
+// and turned into a PiecewiseCosine.
 void distribution_file(std::string_view bytes);
 // `haze airlight` input: the bytes split into lines at '\n', each parsed and evaluated by one
 // AirlightQueries and its result serialised, as the command does.

@@ -75,15 +75,15 @@ TEST(SceneLimits, PolynomialOrder) {
   const std::string e = error_of("[medium]\nphase = {legendre = [" + coefficients + "]}\n");
   EXPECT_EQ(e.substr(0, e.find('\n')),
             "s.toml:2:21: error: medium.phase.legendre: expected at most 1025 coefficients (order 1024), got 1026");
-  // The same limit for a distribution file written by haze fit.
+  // The same limit for a distribution file written by haze fit (the message of its one reader,
+  // input::parse_distribution_file, which haze fit uses too).
   const fs::path dir = temp_dir();
   std::ofstream(dir / "d.json") << R"({"kind": "light_distribution", "intensity": {"watt_per_sr": 1}, "legendre_b": [)" +
                                        coefficients + "]}";
   const std::string f = error_of("[[light]]\ndistribution = {file = \"d.json\"}\n", dir);
   EXPECT_EQ(f.substr(0, f.find('\n')),
             "s.toml:2:24: error: light[0].distribution.file: cannot read \"" + (dir / "d.json").string() +
-                "\": \"legendre_b\" has 1026 coefficients, above the limit of 1025 (order 1024); expected a "
-                "file written by haze fit (\"kind\": \"light_distribution\" with a \"legendre_b\" array)");
+                "\": expected at most 1025 values in \"legendre_b\" (order 1024) got 1026");
   fs::remove_all(dir);
 }
 

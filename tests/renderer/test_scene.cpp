@@ -128,9 +128,16 @@ TEST(Scene, DistributionFromFile) {
   EXPECT_NEAR(s.medium.phase(1), 1.9 / (4 * std::numbers::pi), 1e-15);
   EXPECT_EQ(error_of("[[light]]\ndistribution = {file = \"p.json\"}\n", dir),
             "s.toml:2:24: error: light[0].distribution.file: cannot read \"" + (dir / "p.json").string() +
-                "\": \"kind\" is not \"light_distribution\"; expected a file written by haze fit "
-                "(\"kind\": \"light_distribution\" with a \"legendre_b\" array)\n"
+                "\": expected a file written by haze fit with \"kind\": \"light_distribution\" got "
+                "'phase_function'\n"
                 "distribution = {file = \"p.json\"}\n"
+                "                       ^");
+  // A JSON syntax error: its line and column in the distribution file.
+  std::ofstream(dir / "bad.json") << "{\"kind\": \"light_distribution\",\n \"legendre_b\": [1, 0.5,]}";
+  EXPECT_EQ(error_of("[[light]]\ndistribution = {file = \"bad.json\"}\n", dir),
+            "s.toml:2:24: error: light[0].distribution.file: cannot read \"" + (dir / "bad.json").string() +
+                "\" at line 2, column 24: expected a JSON distribution file got a JSON syntax error\n"
+                "distribution = {file = \"bad.json\"}\n"
                 "                       ^");
   std::filesystem::remove_all(dir);
 }

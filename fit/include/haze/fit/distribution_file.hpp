@@ -20,13 +20,12 @@
 // peak): rms_error, max_error, rms_error_sphere, flux_error, min_over_peak, and the tolerance
 // asked for.
 #include <string>
-#include <string_view>
-#include <vector>
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/piecewise.hpp"
 #include "haze/fit/fit.hpp"
 #include "haze/fit/profile.hpp"
+#include "haze/input/distribution_file.hpp"
 #include "haze/input/limits.hpp"
 
 namespace haze::fit {
@@ -56,36 +55,23 @@ std::string distribution_json(const FitResult& fit, const DistributionInfo& info
 // system's reason on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
 
-// A distribution file read back: its Legendre coefficients (b_n or a_n) and the intensity
-// scale in W/sr (light; 1/(4π) for a phase function). Throws ParseError for a file that is not
-// valid JSON or lacks the fields (line and column of the JSON error; 1:1 for a missing field).
-struct DistributionFile {
-  bool phase = false;
-  // Full-range form: the coefficients. Compact form: empty, and `pieces` holds the pieces.
-  std::vector<double> legendre;
-  struct Piece {
-    double from = -1, to = 1;
-    std::vector<double> legendre;
-  };
-  std::vector<Piece> pieces;
-  double watt_per_sr = 0;
-  double candela = 0;
-};
+// A distribution file read back (input::DistributionFile, read by the one reader in haze::input
+// that scenes use too): its Legendre coefficients (b_n or a_n) and the intensity scale in W/sr
+// (light; 1/(4π) for a phase function). Throws ParseError for a file that is not valid JSON or
+// lacks the fields (line and column of the JSON error; 1:1 for a missing field).
+using input::DistributionFile;
 DistributionFile read_distribution_file(const std::string& path);
-// The same from the file's bytes; `file` names it in messages. The order (coefficients − 1) is
-// at most max_distribution_order.
-DistributionFile parse_distribution_file(std::string_view bytes, const std::string& file);
+// The same from the file's bytes (input::parse_distribution_file); `file` names it in messages.
+// The order (coefficients − 1) is at most max_distribution_order.
+using input::parse_distribution_file;
 
 // Highest Legendre order of a distribution file, the highest `haze fit` writes and the highest
 // a scene or `haze airlight` accepts.
 inline constexpr int max_distribution_order = input::max_order;
 
-// The file's function as an airlight CosinePolynomial: D(ς) = Σ b_n P_n for a light (scale by
-// watt_per_sr for the intensity), Φ(μ) with its 1/(4π) included (c_n = a_n/(4π)) for a phase
-// function.
-// Throws std::invalid_argument for a compact (piecewise) file: use to_piecewise_cosine.
-airlight::CosinePolynomial to_cosine_polynomial(const DistributionFile& d);
-// Either form as an airlight PiecewiseCosine (one piece on [−1, 1] for the full-range form).
-airlight::PiecewiseCosine to_piecewise_cosine(const DistributionFile& d);
+// The file's function as an airlight CosinePolynomial (input::to_cosine_polynomial) or
+// PiecewiseCosine (input::to_piecewise_cosine).
+using input::to_cosine_polynomial;
+using input::to_piecewise_cosine;
 
 }  // namespace haze::fit

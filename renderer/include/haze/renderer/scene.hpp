@@ -125,19 +125,6 @@ Scene parse_scene(std::string_view text, const std::string& source_name,
 std::vector<shadows::TriangleMesh> scene_meshes(const Scene& scene);
 
 namespace detail {
-// The coefficients of a distribution file written by `haze fit` (JSON text): "legendre_a" of a
-// phase function (`phase`) or "legendre_b" of a light, at most max_polynomial_order + 1 of
-// them, and the light's "intensity": {"watt_per_sr": I} (0 for a phase). Throws
-// std::runtime_error saying what is missing or malformed (JSON errors with line and column).
-// A light file in haze fit's compact form ("form": "compact") gives "pieces" instead:
-// [{"from": c0, "to": c1, "legendre": [...]}, ...], D = Σ c_n P_n on each piece, 0 elsewhere;
-// then `legendre` is empty.
-struct FitFile {
-  std::vector<double> legendre;
-  std::vector<airlight::CosinePiece> pieces;
-  double watt_per_sr = 0;
-};
-FitFile parse_fit_file(std::string_view text, bool phase);
 // Reads a polygon-soup mesh file (CGAL's readers) and fan-triangulates it. Throws
 // std::runtime_error with a one-line reason on failure.
 shadows::TriangleMesh read_mesh_file(const std::filesystem::path& file);
