@@ -5,5 +5,5 @@ file(GLOB HAZE_INPUT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*
 add_library(haze_input STATIC ${HAZE_INPUT_SOURCES})
 add_library(haze::input ALIAS haze_input)
 target_include_directories(haze_input PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(haze_input PUBLIC haze::airlight PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(haze_input PUBLIC haze::airlight nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 haze_target_defaults(haze_input)

@@ -10,7 +10,11 @@
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
+#include "haze/input/files.hpp"
+#include "haze/input/grammar.hpp"
 #include "haze/input/limits.hpp"
+#include "haze/input/reader.hpp"
+#include "haze/input/value.hpp"
 #include "haze/methods/registry.hpp"
 
 namespace {
@@ -18,8 +22,6 @@ namespace {
 using nlohmann::json;
 namespace al = haze::airlight;
 
-// Highest polynomial order a query may ask for (each of phase and light).
-constexpr int max_order = haze::input::max_order;
 
 struct QueryError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -54,130 +56,30 @@ al::Vec3 vec3(const json& v, const std::string& what) {
   return {number(v[0], what + "[0]"), number(v[1], what + "[1]"), number(v[2], what + "[2]")};
 }
 
-std::vector<double> coefficients(const json& v, const std::string& what) {
-  if (!v.is_array() || v.empty())
-    throw QueryError(what + ": expected a non-empty array of numbers, got " + v.dump());
-  if (static_cast<int>(v.size()) > max_order + 1)
-    throw QueryError(what + ": order " + std::to_string(v.size() - 1) + " exceeds the limit " +
-                     std::to_string(max_order));
-  std::vector<double> c;
-  for (std::size_t i = 0; i < v.size(); ++i) c.push_back(number(v[i], what + "[" + std::to_string(i) + "]"));
-  return c;
+// The phase function and the light distribution: input's grammar (the scenes' too), stopping at
+// the first error. A {file = "..."} is relative to the current directory.
+haze::input::Reader json_reader() {
+  return haze::input::Reader(haze::input::Syntax::json,
+                             [](haze::input::SourcePosition, std::string message) { throw QueryError(message); });
 }
 
-int integer(const json& v, const std::string& what, int lo, int hi) {
-  if (!v.is_number_integer()) throw QueryError(what + ": expected an integer, got " + v.dump());
-  const long long n = v.get<long long>();
-  if (n < lo || n > hi)
-    throw QueryError(what + ": " + std::to_string(n) + " is outside [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "]");
-  return static_cast<int>(n);
-}
-
-// The polynomial of an object holding "legendre" (phase: (1/4π) Σ a_n P_n, light: Σ b_n P_n)
-// or else "power" (as written).
-al::CosinePolynomial legendre_or_power(const json& v, const std::string& w, bool is_phase) {
-  if (v.contains("legendre")) {
-    const auto c = coefficients(v["legendre"], w + ".legendre");
-    return is_phase ? al::phase::legendre(c) : al::distribution::legendre(c);
-  }
-  return al::CosinePolynomial::from_power(coefficients(v["power"], w + ".power"));
-}
-
-// {"pieces":[{"from":c0,"to":c1,"legendre":[...]} | {..,"power":[...]}, ...]}; `legendre`
-// means the phase convention (1/4π) Σ a_n P_n for a phase, Σ b_n P_n for a light.
-al::PiecewiseCosine parse_pieces(const json& v, const std::string& w, bool is_phase) {
-  if (!v.is_array() || v.empty()) throw QueryError(w + ": expected a non-empty array of pieces");
-  std::vector<al::CosinePiece> pieces;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const std::string wi = w + "[" + std::to_string(i) + "]";
-    const json& p = v[i];
-    if (!p.is_object()) throw QueryError(wi + ": expected an object");
-    check_keys(p, wi, {"from", "to", "legendre", "power"});
-    if (!p.contains("from") || !p.contains("to")) throw QueryError(wi + ": needs 'from' and 'to'");
-    if (p.contains("legendre") == p.contains("power"))
-      throw QueryError(wi + ": needs exactly one of 'legendre' or 'power'");
-    al::CosinePiece piece;
-    piece.from = number(p["from"], wi + ".from");
-    piece.to = number(p["to"], wi + ".to");
-    piece.poly = legendre_or_power(p, wi, is_phase);
-    pieces.push_back(std::move(piece));
-  }
-  try {
-    return al::PiecewiseCosine::from_pieces(std::move(pieces));
-  } catch (const std::invalid_argument& e) {
-    throw QueryError(w + ": " + e.what());
-  }
-}
-
-// The forms phases and lights share: {"pieces":[...]}, {"legendre":[...]}, {"power":[...]},
-// each alone in its object; nullopt when v has none of these keys.
-std::optional<al::PiecewiseCosine> common_form(const json& v, const std::string& w, bool is_phase) {
-  if (v.contains("pieces")) {
-    check_keys(v, w, {"pieces"});
-    return parse_pieces(v["pieces"], w + ".pieces", is_phase);
-  }
-  for (const char* key : {"legendre", "power"})
-    if (v.contains(key)) {
-      check_keys(v, w, {key});
-      return al::PiecewiseCosine(legendre_or_power(v, w, is_phase));
-    }
-  return std::nullopt;
-}
+const haze::input::FileLoader files = [](const std::string& name, std::string& shown) {
+  shown = name;
+  return haze::input::read_file_limited(name, haze::input::max_file_bytes);
+};
 
 al::PiecewiseCosine parse_phase(const json& v) {
-  const std::string w = "medium.phase";
-  if (v.is_string()) {
-    const auto s = v.get<std::string>();
-    if (s == "isotropic") return al::phase::isotropic();
-    if (s == "rayleigh") return al::phase::rayleigh();
-    if (s == "hazy-mie") return al::phase::hazy_mie();
-    if (s == "murky-mie") return al::phase::murky_mie();
-    throw QueryError(w + ": unknown phase function '" + s +
-                     "' (expected isotropic, rayleigh, hazy-mie, murky-mie or an object)");
-  }
-  if (!v.is_object())
-    throw QueryError(w + ": expected a name or an object, got " + v.dump());
-  if (auto form = common_form(v, w, true)) return *form;
-  if (v.contains("hg")) {
-    check_keys(v, w, {"hg", "order", "tol"});
-    const double g = number(v["hg"], w + ".hg");
-    if (!(g > -1 && g < 1)) throw QueryError(w + ".hg: expected -1 < g < 1");
-    if (v.contains("order") == v.contains("tol"))
-      throw QueryError(w + ": a Henyey-Greenstein phase needs exactly one of 'order' or 'tol'");
-    if (v.contains("order"))
-      return al::phase::henyey_greenstein(g, integer(v["order"], w + ".order", 0, max_order));
-    const double tol = number(v["tol"], w + ".tol");
-    if (!(tol > 0)) throw QueryError(w + ".tol: expected a positive tolerance");
-    return al::phase::henyey_greenstein_tol(g, tol, max_order);
-  }
-  throw QueryError(w + ": expected one of the keys legendre, power, hg, pieces");
+  auto reader = json_reader();
+  // {"power": [...]} of a phase is the polynomial as written (README, "haze airlight").
+  return haze::input::read_phase(reader, haze::input::Value(v), "medium.phase", files,
+                                 haze::input::PowerPhase::as_written)
+      .value()
+      .f;
 }
 
 al::PiecewiseCosine parse_distribution(const json& v) {
-  const std::string w = "light.distribution";
-  if (v.is_string()) {
-    if (v.get<std::string>() == "isotropic") return al::distribution::isotropic();
-    if (v.get<std::string>() == "light-ball") return al::distribution::light_ball();
-    throw QueryError(w + ": unknown distribution '" + v.get<std::string>() +
-                     "' (expected isotropic, light-ball or an object)");
-  }
-  if (!v.is_object()) throw QueryError(w + ": expected a name or an object, got " + v.dump());
-  if (auto form = common_form(v, w, false)) return *form;
-  if (v.contains("spot")) {
-    check_keys(v, w, {"spot", "cutoff"});
-    const int n = integer(v["spot"], w + ".spot", 0, max_order);
-    if (v.contains("cutoff")) {
-      // ς^n on [cutoff, 1], zero below: one-sided (cutoff 0) or a sharp cone.
-      const double c = number(v["cutoff"], w + ".cutoff");
-      if (!(c >= -1 && c < 1)) throw QueryError(w + ".cutoff: expected -1 ≤ cutoff < 1");
-      return al::distribution::compact_spot(n, c);
-    }
-    if (n % 2 != 0)
-      throw QueryError(w + ".spot: the exponent must be even (cos^n with odd n is negative behind the light; add \"cutoff\":0 for a one-sided spot)");
-    return al::distribution::spot(n);
-  }
-  throw QueryError(w + ": expected one of the keys legendre, power, spot, pieces");
+  auto reader = json_reader();
+  return haze::input::read_distribution(reader, haze::input::Value(v), "light.distribution", files).value().f;
 }
 
 struct Query {

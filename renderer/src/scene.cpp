@@ -2,18 +2,16 @@
 // value checked with its source position so that errors point at the offending text.
 #include "haze/renderer/scene.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
-#include <set>
-#include <sstream>
 #include <toml++/toml.h>
 
 #include "haze/input/diagnostics.hpp"
-#include "haze/input/distribution_file.hpp"
 #include "haze/input/files.hpp"
-#include "haze/input/parse_error.hpp"
+#include "haze/input/grammar.hpp"
+#include "haze/input/reader.hpp"
+#include "haze/input/value.hpp"
 
 namespace haze::renderer {
 
@@ -21,107 +19,55 @@ namespace {
 
 namespace al = haze::airlight;
 
-// "in [0, 1024]": the orders and exponents a scene may give.
-const std::string order_range = "in [0, " + std::to_string(max_polynomial_order) + "]";
 
 // input::Diagnostics with toml++'s positions.
 class Diagnostics : public input::Diagnostics {
  public:
   using input::Diagnostics::Diagnostics;
+  using input::Diagnostics::error;
   void error(const toml::source_position& at, std::string message) {
     input::Diagnostics::error({at.line, at.column}, std::move(message));
   }
   void error(const toml::source_region& at, std::string message) { error(at.begin, std::move(message)); }
 };
 
-// "a string", "an array of 2 values", ... for "got ..." in messages.
-std::string describe(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: {
-      const std::size_t k = n.as_array()->size();
-      return "an array of " + std::to_string(k) + (k == 1 ? " value" : " values");
-    }
-    case toml::node_type::date:
-    case toml::node_type::time:
-    case toml::node_type::date_time: return "a date or time";
-    default: return "nothing";
-  }
-}
+std::optional<double> number_of(const toml::node& n) { return input::Value(n).number(); }
 
-std::string join(std::span<const std::string_view> names) {
-  std::string s;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (i) s += ", ";
-    s += names[i];
-  }
-  return s;
-}
-
-std::optional<double> number_of(const toml::node& n) {
-  if (auto i = n.as_integer()) return static_cast<double>(i->get());
-  if (auto f = n.as_floating_point()) return f->get();
-  return std::nullopt;
-}
-
-// Reads one table: hands out values by key and remembers which keys were read, so that
-// every key left over is reported (unknown, or known but unused in this context).
+// input::TableReader handing out toml++ nodes (the scene's own tables need toml++'s types).
 class TableReader {
  public:
-  TableReader(Diagnostics& diag, const toml::table& table, std::string path)
-      : m_diag(diag), m_table(table), m_path(std::move(path)) {}
+  TableReader(input::Reader& reader, const toml::table& table, std::string path)
+      : m_reader(reader, input::Value(table), path), m_table(table) {}
 
   const toml::node* take(std::string_view key) {
-    m_taken.insert(std::string(key));
+    (void)m_reader.take(key);
     return m_table.get(key);
   }
-  const std::string& path() const { return m_path; }
-  std::string key_path(std::string_view key) const {
-    return m_path.empty() ? std::string(key) : m_path + "." + std::string(key);
-  }
-  const toml::table& table() const { return m_table; }
-
-  // Reports keys not taken. Keys in `known` are valid for this kind of table but not used
-  // here (`unused_reason` says why); others are unknown. `expected` lists the valid keys.
+  std::string key_path(std::string_view key) const { return m_reader.key_path(key); }
   void finish(std::span<const std::string_view> expected, std::span<const std::string_view> known,
               std::string_view unused_reason, std::string_view table_name) {
-    for (auto&& [k, v] : m_table) {
-      if (m_taken.contains(std::string(k.str()))) continue;
-      const bool is_known = std::find(known.begin(), known.end(), k.str()) != known.end();
-      if (is_known)
-        m_diag.error(k.source(), "key '" + std::string(k.str()) + "' is not used " +
-                                     std::string(unused_reason) + "; expected one of: " +
-                                     join(expected));
-      else
-        m_diag.error(k.source(), "unknown key '" + std::string(k.str()) + "' in " +
-                                     std::string(table_name) + "; expected one of: " +
-                                     join(expected));
-    }
+    m_reader.finish(expected, known, unused_reason, table_name);
   }
   void finish(std::span<const std::string_view> expected, std::string_view table_name) {
-    finish(expected, {}, "", table_name);
+    m_reader.finish(expected, table_name);
   }
 
  private:
-  Diagnostics& m_diag;
+  input::TableReader m_reader;
   const toml::table& m_table;
-  std::string m_path;
-  std::set<std::string> m_taken;
 };
 
 class SceneParser {
  public:
   SceneParser(Diagnostics& diag, std::filesystem::path base_dir)
-      : m_diag(diag), m_base(std::move(base_dir)) {}
+      : m_diag(diag),
+        m_reader(input::Syntax::toml, [&diag](input::SourcePosition at, std::string m) { diag.error(at, std::move(m)); }),
+        m_base(std::move(base_dir)) {}
 
   Scene parse(const toml::table& root, const std::string& source) {
     Scene scene;
     scene.source = source;
-    TableReader top(m_diag, root, "");
+    TableReader top(m_reader, root, "");
     if (auto* n = top.take("camera")) {
       if (auto* t = table_of(*n, "camera")) camera(*t, scene.camera);
     }
@@ -148,12 +94,12 @@ class SceneParser {
 
  private:
   Diagnostics& m_diag;
+  input::Reader m_reader;
   std::filesystem::path m_base;
-  double m_file_intensity = -1;  // W/sr of the last light distribution file read
   std::size_t m_triangles = 0;   // triangles of the objects read so far
 
   void fail(const toml::node& n, const std::string& path, const std::string& expected) {
-    m_diag.error(n.source(), path + ": expected " + expected + ", got " + describe(n));
+    m_reader.fail(input::Value(n), path, expected);
   }
 
   const toml::table* table_of(const toml::node& n, const std::string& path) {
@@ -177,83 +123,18 @@ class SceneParser {
   std::optional<double> number(const toml::node& n, const std::string& path, double lo = -HUGE_VAL,
                                double hi = HUGE_VAL, bool open_lo = false,
                                const char* range = nullptr) {
-    auto v = number_of(n);
-    if (!v || !std::isfinite(*v)) {
-      fail(n, path, range ? std::string("a number ") + range : "a finite number");
-      return std::nullopt;
-    }
-    if (*v < lo || *v > hi || (open_lo && *v == lo)) {
-      m_diag.error(n.source(), path + ": expected a number " + (range ? range : "in range") +
-                                   ", got " + format(*v));
-      return std::nullopt;
-    }
-    return v;
+    return m_reader.number(input::Value(n), path, lo, hi, open_lo, range);
   }
 
   std::optional<long long> integer(const toml::node& n, const std::string& path, long long lo,
                                    long long hi, const std::string& range) {
-    auto* i = n.as_integer();
-    if (!i) {
-      fail(n, path, "an integer " + range);
-      return std::nullopt;
-    }
-    if (i->get() < lo || i->get() > hi) {
-      m_diag.error(n.source(), path + ": expected an integer " + range + ", got " +
-                                   std::to_string(i->get()));
-      return std::nullopt;
-    }
-    return i->get();
-  }
-
-  static std::string format(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
+    return m_reader.integer(input::Value(n), path, lo, hi, range);
   }
 
   // An array of exactly k finite numbers.
   std::optional<std::vector<double>> numbers(const toml::node& n, const std::string& path,
                                              std::size_t k, const std::string& expected) {
-    const toml::array* a = n.as_array();
-    if (!a || a->size() != k) {
-      fail(n, path, expected);
-      return std::nullopt;
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < k; ++i) {
-      auto v = number_of(*a->get(i));
-      if (!v || !std::isfinite(*v)) {
-        fail(*a->get(i), path + "[" + std::to_string(i) + "]", "a finite number");
-        return std::nullopt;
-      }
-      out.push_back(*v);
-    }
-    return out;
-  }
-
-  // A non-empty array of finite numbers (series coefficients).
-  std::optional<std::vector<double>> coefficients(const toml::node& n, const std::string& path) {
-    const toml::array* a = n.as_array();
-    if (!a || a->empty()) {
-      fail(n, path, "a non-empty array of numbers");
-      return std::nullopt;
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < a->size(); ++i) {
-      auto v = number_of(*a->get(i));
-      if (!v || !std::isfinite(*v)) {
-        fail(*a->get(i), path + "[" + std::to_string(i) + "]", "a finite number");
-        return std::nullopt;
-      }
-      out.push_back(*v);
-    }
-    if (out.size() > static_cast<std::size_t>(max_polynomial_order) + 1) {
-      m_diag.error(n.source(), path + ": expected at most " + std::to_string(max_polynomial_order + 1) +
-                                   " coefficients (order " + std::to_string(max_polynomial_order) + "), got " +
-                                   std::to_string(out.size()));
-      return std::nullopt;
-    }
-    return out;
+    return m_reader.numbers(input::Value(n), path, k, expected);
   }
 
   std::optional<Vec3> vec3(const toml::node& n, const std::string& path) {
@@ -293,7 +174,7 @@ class SceneParser {
   }
 
   void camera(const toml::table& t, Camera& cam) {
-    TableReader r(m_diag, t, "camera");
+    TableReader r(m_reader, t, "camera");
     if (auto* n = r.take("position"))
       if (auto v = vec3(*n, r.key_path("position"))) cam.position = *v;
     const toml::node* look = r.take("look_at");
@@ -341,209 +222,31 @@ class SceneParser {
     r.finish(keys, "[camera]");
   }
 
-  // Phase function: a name or a table (see scene.hpp).
-  void phase(const toml::node& n, const std::string& path, Medium& m) {
-    static constexpr std::string_view table_keys[] = {"legendre", "power", "hg", "order", "tol", "file"};
-    const std::string expected =
-        "\"isotropic\", \"rayleigh\", \"hazy-mie\", \"murky-mie\", {legendre = [...]}, "
-        "{power = [...]}, {hg = g, order = N}, {hg = g, tol = t} or {file = \"fit.json\"}";
-    if (auto* s = n.as_string()) {
-      const std::string& name = s->get();
-      if (name == "isotropic") m.phase = al::phase::isotropic();
-      else if (name == "rayleigh") m.phase = al::phase::rayleigh();
-      else if (name == "hazy-mie") m.phase = al::phase::hazy_mie();
-      else if (name == "murky-mie") m.phase = al::phase::murky_mie();
-      else {
-        m_diag.error(n.source(), path + ": unknown phase function \"" + name + "\"; expected " + expected);
-        return;
-      }
-      m.phase_name = name;
-      return;
-    }
-    const toml::table* t = n.as_table();
-    if (!t) {
-      fail(n, path, expected);
-      return;
-    }
-    TableReader r(m_diag, *t, path);
-    const toml::node* leg = r.take("legendre");
-    const toml::node* pow = r.take("power");
-    const toml::node* hg = r.take("hg");
-    const toml::node* file = r.take("file");
-    const int forms = (leg != nullptr) + (pow != nullptr) + (hg != nullptr) + (file != nullptr);
-    if (forms != 1) {
-      m_diag.error(t->source(), path + ": expected exactly one of legendre, power, hg or file, got " +
-                                    std::to_string(forms));
-      r.finish(table_keys, {}, "", "a phase table");
-      return;
-    }
-    if (file) {
-      if (auto f = fit_file(*file, r.key_path("file"), true)) {
-        m.phase = input::to_cosine_polynomial(*f);
-        m.phase_name = "file " + file->as_string()->get();
-      }
-      static constexpr std::string_view used[] = {"file"};
-      r.finish(used, table_keys, "with file", "a phase table");
-    } else if (leg) {
-      if (auto c = coefficients(*leg, r.key_path("legendre"))) {
-        m.phase = al::phase::legendre(*c);
-        m.phase_name = "legendre order " + std::to_string(c->size() - 1);
-      }
-      static constexpr std::string_view used[] = {"legendre"};
-      r.finish(used, table_keys, "with legendre", "a phase table");
-    } else if (pow) {
-      if (auto c = coefficients(*pow, r.key_path("power"))) {
-        for (double& x : *c) x /= 4 * std::numbers::pi;
-        m.phase = al::CosinePolynomial::from_power(*c);
-        m.phase_name = "power order " + std::to_string(c->size() - 1);
-      }
-      static constexpr std::string_view used[] = {"power"};
-      r.finish(used, table_keys, "with power", "a phase table");
-    } else {
-      const auto g = number(*hg, r.key_path("hg"), -0.999, 0.999, false, "in [-0.999, 0.999]");
-      const toml::node* order = r.take("order");
-      const toml::node* tol = r.take("tol");
-      if (order && tol) {
-        m_diag.error(tol->source(), path + ": expected either order or tol with hg, not both");
-      } else if (order) {
-        const auto o = integer(*order, r.key_path("order"), 0, max_polynomial_order, order_range);
-        if (g && o) {
-          m.phase = al::phase::henyey_greenstein(*g, static_cast<int>(*o));
-          m.phase_name = "hg " + format(*g) + " order " + std::to_string(*o);
-        }
-      } else {
-        double tv = 1e-4;
-        if (tol) {
-          auto v = number(*tol, r.key_path("tol"), 0, 1, true, "in (0, 1]");
-          if (!v) return;
-          tv = *v;
-        }
-        if (g) {
-          m.phase = al::phase::henyey_greenstein_tol(*g, tv);
-          m.phase_name = "hg " + format(*g) + " tol " + format(tv);
-        }
-      }
-      static constexpr std::string_view used[] = {"hg", "order", "tol"};
-      r.finish(used, table_keys, "with hg", "a phase table");
-    }
-  }
-
   void medium(const toml::table& t, Medium& m) {
-    TableReader r(m_diag, t, "medium");
+    TableReader r(m_reader, t, "medium");
     if (auto* n = r.take("sigma_s"))
       if (auto c = rgb(*n, "medium.sigma_s")) m.sigma_s = *c;
     if (auto* n = r.take("sigma_a"))
       if (auto c = rgb(*n, "medium.sigma_a")) m.sigma_a = *c;
-    if (auto* n = r.take("phase")) {
-      try {
-        phase(*n, "medium.phase", m);
-      } catch (const std::invalid_argument& e) {
-        m_diag.error(n->source(), std::string("medium.phase: ") + e.what());
+    if (auto* n = r.take("phase"))
+      if (auto f = input::read_phase(m_reader, input::Value(*n), "medium.phase", m_files)) {
+        m.phase = std::move(f->f);
+        m.phase_name = std::move(f->name);
       }
-    }
     static constexpr std::string_view keys[] = {"sigma_s", "sigma_a", "phase"};
     r.finish(keys, "[medium]");
   }
 
-  // A file written by `haze fit` (read by input::parse_distribution_file), relative to the
-  // scene's folder.
-  std::optional<input::DistributionFile> fit_file(const toml::node& n, const std::string& path, bool phase) {
-    auto* s = n.as_string();
-    if (!s) {
-      fail(n, path, "a file name (a string)");
-      return std::nullopt;
-    }
-    const std::filesystem::path file = m_base / s->get();
-    std::string text;
-    try {
-      text = input::read_file_limited(file, max_scene_file_bytes);
-    } catch (const std::exception& e) {
-      const char* kind = phase ? "phase_function" : "light_distribution";
-      const char* key = phase ? "legendre_a" : "legendre_b";
-      m_diag.error(n.source(), path + ": " + e.what() + "; expected a file written by haze fit (\"kind\": \"" + kind +
-                                   "\" with a \"" + key + "\" array)");
-      return std::nullopt;
-    }
-    try {
-      return input::parse_distribution_file(text, file.string(),
-                                            phase ? input::DistributionKind::phase : input::DistributionKind::light);
-    } catch (const input::ParseError& e) {
-      const bool at = e.line() > 1 || e.column() > 1;  // 1:1: a missing or malformed field
-      m_diag.error(n.source(), path + ": cannot read \"" + file.string() + "\"" +
-                                   (at ? " at line " + std::to_string(e.line()) + ", column " + std::to_string(e.column()) : "") +
-                                   ": " + e.message());
-      return std::nullopt;
-    }
-  }
-
-  void distribution(const toml::node& n, const std::string& path, PointLight& l) {
-    static constexpr std::string_view table_keys[] = {"spot", "cutoff", "legendre", "file"};
-    const std::string expected =
-        "\"isotropic\", \"light-ball\", {spot = n}, {spot = n, cutoff = c}, {legendre = [...]} or {file = \"name.json\"}";
-    if (auto* s = n.as_string()) {
-      if (s->get() == "isotropic") l.distribution = al::distribution::isotropic();
-      else if (s->get() == "light-ball") l.distribution = al::distribution::light_ball();
-      else {
-        m_diag.error(n.source(), path + ": unknown distribution \"" + s->get() + "\"; expected " + expected);
-        return;
-      }
-      l.distribution_name = s->get();
-      return;
-    }
-    const toml::table* t = n.as_table();
-    if (!t) {
-      fail(n, path, expected);
-      return;
-    }
-    TableReader r(m_diag, *t, path);
-    const toml::node* spot = r.take("spot");
-    const toml::node* leg = r.take("legendre");
-    const toml::node* file = r.take("file");
-    const toml::node* cutoff = r.take("cutoff");
-    const int forms = (spot != nullptr) + (leg != nullptr) + (file != nullptr);
-    if (cutoff && !spot) {
-      m_diag.error(cutoff->source(), r.key_path("cutoff") + ": a cutoff needs spot = n in the same table");
-    } else if (forms != 1) {
-      m_diag.error(t->source(), path + ": expected exactly one of spot, legendre or file, got " +
-                                    std::to_string(forms));
-    } else if (spot) {
-      if (cutoff) {
-        // ς^n on [cutoff, 1], zero below: a one-sided spot (cutoff 0) or a sharp cone, split
-        // exactly where the view ray crosses it.
-        const auto e = integer(*spot, r.key_path("spot"), 0, max_polynomial_order, order_range);
-        const auto* c = cutoff->as_floating_point();
-        const auto* ci = cutoff->as_integer();
-        const double cv = c ? c->get() : ci ? static_cast<double>(ci->get()) : 2.0;
-        if (!(cv >= -1 && cv < 1)) {
-          m_diag.error(cutoff->source(), r.key_path("cutoff") + ": expected a cosine in [-1, 1)");
-        } else if (e) {
-          l.distribution = al::distribution::compact_spot(static_cast<int>(*e), cv);
-          l.distribution_name = "spot " + std::to_string(*e) + " cut at " + std::to_string(cv);
-        }
-      } else if (auto e = integer(*spot, r.key_path("spot"), 0, max_polynomial_order, order_range + ", even")) {
-        if (*e % 2 != 0)
-          m_diag.error(spot->source(), r.key_path("spot") + ": expected an even exponent (ς^n with n odd is negative behind the light; add cutoff = 0 for a one-sided spot), got " + std::to_string(*e));
-        else {
-          l.distribution = al::distribution::spot(static_cast<int>(*e));
-          l.distribution_name = "spot " + std::to_string(*e);
-        }
-      }
-    } else if (leg) {
-      if (auto c = coefficients(*leg, r.key_path("legendre"))) {
-        l.distribution = al::distribution::legendre(*c);
-        l.distribution_name = "legendre order " + std::to_string(c->size() - 1);
-      }
-    } else if (auto f = fit_file(*file, r.key_path("file"), false)) {
-      l.distribution = input::to_piecewise_cosine(*f);
-      l.distribution_name = "file " + file->as_string()->get();
-      m_file_intensity = f->watt_per_sr;
-    }
-    r.finish(table_keys, "a distribution table");
-  }
+  // Distribution files ({file = "..."}) relative to the scene's folder.
+  const input::FileLoader m_files = [this](const std::string& name, std::string& shown) {
+    const std::filesystem::path file = m_base / name;
+    shown = file.string();
+    return input::read_file_limited(file, max_scene_file_bytes);
+  };
 
   PointLight light(const toml::table& t, const std::string& path) {
     PointLight l;
-    TableReader r(m_diag, t, path);
+    TableReader r(m_reader, t, path);
     if (auto* n = r.take("position"))
       if (auto v = vec3(*n, r.key_path("position"))) l.position = *v;
     const toml::node* intensity = r.take("intensity");
@@ -551,17 +254,13 @@ class SceneParser {
       if (auto c = rgb(*intensity, r.key_path("intensity"))) l.intensity = *c;
     if (auto* n = r.take("axis"))
       if (auto v = direction(*n, r.key_path("axis"))) l.axis = *v;
-    m_file_intensity = -1;
-    if (auto* n = r.take("distribution")) {
-      try {
-        distribution(*n, r.key_path("distribution"), l);
-      } catch (const std::invalid_argument& e) {
-        m_diag.error(n->source(), r.key_path("distribution") + ": " + e.what());
+    if (auto* n = r.take("distribution"))
+      if (auto f = input::read_distribution(m_reader, input::Value(*n), r.key_path("distribution"), m_files)) {
+        l.distribution = std::move(f->f);
+        l.distribution_name = std::move(f->name);
+        // A fitted profile carries its intensity; the scene's value, when given, wins.
+        if (!intensity && f->watt_per_sr >= 0) l.intensity = {f->watt_per_sr, f->watt_per_sr, f->watt_per_sr};
       }
-    }
-    // A fitted profile carries its intensity; the scene's value, when given, wins.
-    if (!intensity && m_file_intensity >= 0)
-      l.intensity = {m_file_intensity, m_file_intensity, m_file_intensity};
     static constexpr std::string_view keys[] = {"position", "intensity", "axis", "distribution"};
     r.finish(keys, "[[light]]");
     return l;
@@ -570,7 +269,7 @@ class SceneParser {
   std::optional<Object> object(const toml::table& t, const std::string& path) {
     static constexpr std::string_view all_keys[] = {"shape", "albedo", "translate", "rotate", "scale",
                                                     "size", "radius", "segments", "file"};
-    TableReader r(m_diag, t, path);
+    TableReader r(m_reader, t, path);
     Object o;
     std::optional<shadows::TriangleMesh> mesh;
     const toml::node* shape = r.take("shape");

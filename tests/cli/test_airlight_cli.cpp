@@ -88,19 +88,38 @@ TEST(AirlightCli, ValidationMessages) {
       R"j({"eye":[0,0,0],"dir":[0,0,0],"light":{"position":[5,1,0]},"medium":{"sigma_s":0.1}})j" "\n"
       R"j({"eye":[0,0,0],"dir":[1,0,0],"light":{"position":[5,1,0],"distribution":{"spot":3}},"medium":{"sigma_s":0.1}})j" "\n"
       R"j({"eye":[0,0,0],"dir":[1,0,0],"t0":2,"t1":1,"light":{"position":[5,1,0]},"medium":{"sigma_s":0.1}})j" "\n"
-      R"j({"eye":[0,0,0],"dir":[1,0,0],"light":{"position":[5,1,0]},"medium":{"sigma_s":0.1,"phase":{"hg":0.5}}})j" "\n"
+      R"j({"eye":[0,0,0],"dir":[1,0,0],"light":{"position":[5,1,0]},"medium":{"sigma_s":0.1,"phase":{"hg":0.5,"order":4,"tol":1e-3}}})j" "\n"
       R"j({"eye":[0,0,0],"dir":[1,0,0],"light":{"position":[5,1,0]},"medium":{"sigma_s":0.1},"method":"magic"})j" "\n"
       R"j({"eye":[0,0],"dir":[1,0,0],"light":{"position":[5,1,0]},"medium":{"sigma_s":0.1}})j" "\n");
   ASSERT_EQ(o.lines.size(), 6u);
   EXPECT_EQ(o.lines[0], R"j({"error":"line 1: dir: must not be the zero vector"})j");
   EXPECT_EQ(o.lines[1],
-            R"j({"error":"line 2: light.distribution.spot: the exponent must be even (cos^n with odd n is negative behind the light; add \"cutoff\":0 for a one-sided spot)"})j");
+            R"j({"error":"line 2: light.distribution.spot: expected an even exponent (ς^n with n odd is negative behind the light; add \"cutoff\": 0 for a one-sided spot), got 3"})j");
   EXPECT_EQ(o.lines[2], R"j({"error":"line 3: t1: must be ≥ t0 (or \"inf\")"})j");
   EXPECT_EQ(o.lines[3],
-            R"j({"error":"line 4: medium.phase: a Henyey-Greenstein phase needs exactly one of 'order' or 'tol'"})j");
+            R"j({"error":"line 4: medium.phase: expected either order or tol with hg, not both"})j");
   EXPECT_EQ(o.lines[4].rfind(R"j({"error":"line 5: method: unknown method 'magic' (expected one of: )j", 0), 0u)
       << o.lines[4];
   EXPECT_EQ(o.lines[5], R"j({"error":"line 6: eye: expected an array of 3 numbers, got [0,0]"})j");
+}
+
+// Phase functions and distributions are read by the scenes' grammar (haze::input): the same
+// forms and messages, examples spelt in JSON.
+TEST(AirlightCli, SharedGrammarMessages) {
+  const std::string q = R"j({"eye":[0,0,0],"dir":[1,0,0],"light":{"position":[5,1,0])j";
+  const Output o = run_airlight(
+      q + R"j(},"medium":{"sigma_s":0.1,"phase":"fog"}})j" "\n" +
+      q + R"j(,"distribution":{"legendre":[1],"order":3}},"medium":{"sigma_s":0.1}})j" "\n" +
+      q + R"j(,"distribution":{"pieces":[{"from":0,"legendre":[1]}]}},"medium":{"sigma_s":0.1}})j" "\n" +
+      q + R"j(},"medium":{"sigma_s":0.1,"phase":{"hg":0.5}}})j" "\n");
+  ASSERT_EQ(o.lines.size(), 4u);
+  EXPECT_EQ(o.lines[0],
+            R"j({"error":"line 1: medium.phase: unknown phase function \"fog\"; expected \"isotropic\", \"rayleigh\", \"hazy-mie\", \"murky-mie\", {\"legendre\": [...]}, {\"power\": [...]}, {\"hg\": g, \"order\": N}, {\"hg\": g, \"tol\": t}, {\"pieces\": [...]} or {\"file\": \"fit.json\"}"})j");
+  EXPECT_EQ(o.lines[1],
+            R"j({"error":"line 2: light.distribution: unknown key 'order' in a distribution table; expected one of: spot, cutoff, legendre, power, pieces, file"})j");
+  EXPECT_EQ(o.lines[2],
+            R"j({"error":"line 3: light.distribution.pieces[0]: expected a piece {\"from\": c0, \"to\": c1, \"legendre\": [...]} or {\"from\": c0, \"to\": c1, \"power\": [...]}, without to"})j");
+  EXPECT_EQ(o.lines[3].rfind(R"j({"L":)j", 0), 0u) << o.lines[3];  // hg alone: tol 1e-4, as in a scene
 }
 
 // E_2(x) = e^{-x} - x E_1(x), with E_1(x) = -Ei(-x).

@@ -52,7 +52,7 @@ TEST(AirlightLimits, Order) {
                          status);
   EXPECT_EQ(status, 1);
   ASSERT_EQ(lines.size(), 1u);
-  EXPECT_EQ(lines[0], R"j({"error":"line 1: light.distribution.legendre: order 1025 exceeds the limit 1024"})j");
+  EXPECT_EQ(lines[0], R"j({"error":"line 1: light.distribution.legendre: expected at most 1025 coefficients (order 1024), got 1026"})j");
 }
 
 }  // namespace

@@ -231,7 +231,7 @@ TEST(SceneErrors, MediumValues) {
             "          ^\n"
             "s.toml:3:9: error: medium.phase: unknown phase function \"fog\"; expected "
             "\"isotropic\", \"rayleigh\", \"hazy-mie\", \"murky-mie\", {legendre = [...]}, "
-            "{power = [...]}, {hg = g, order = N}, {hg = g, tol = t} or {file = \"fit.json\"}\n"
+            "{power = [...]}, {hg = g, order = N}, {hg = g, tol = t}, {pieces = [...]} or {file = \"fit.json\"}\n"
             "phase = \"fog\"\n"
             "        ^");
   EXPECT_EQ(error_of("[medium]\nphase = {hg = 0.5, order = 4, tol = 1e-3}\n"),

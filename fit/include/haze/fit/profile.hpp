@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "haze/input/limits.hpp"
+
 namespace haze::fit {
 
 // How the file's C-planes were stored before they were unfolded to the full circle.
@@ -83,7 +85,7 @@ Photometry read_profile(const std::string& path, double tilt_deg = 0);
 // Largest input file the readers accept (profiles, phase tables, distribution files), in bytes:
 // 64 MiB. Measured profiles stay below 1 MB; only synthetic grids near the formats' extremes
 // (EULUMDAT's 3600 × 18001 values) would be larger, and those are refused.
-inline constexpr std::uintmax_t max_input_file_bytes = 64u << 20;
+inline constexpr std::uintmax_t max_input_file_bytes = input::max_file_bytes;
 
 // The bytes of a regular file of at most max_input_file_bytes. Throws ParseError at 1:1 if it
 // cannot be read, is not a regular file (a directory, a device, a pipe) or is larger.

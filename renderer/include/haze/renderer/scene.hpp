@@ -32,7 +32,7 @@ inline constexpr std::size_t max_scene_triangles = std::size_t{1} << 24;
 // Highest polynomial order of a phase function or light distribution (coefficients − 1).
 inline constexpr int max_polynomial_order = input::max_order;
 // Largest scene file and distribution file (`haze fit` output) read, in bytes (64 MiB).
-inline constexpr std::uintmax_t max_scene_file_bytes = std::uintmax_t{64} << 20;
+inline constexpr std::uintmax_t max_scene_file_bytes = input::max_file_bytes;
 // Largest mesh file read, in bytes (2 GiB: an ASCII OBJ of about max_scene_triangles).
 inline constexpr std::uintmax_t max_mesh_file_bytes = std::uintmax_t{2} << 30;
 // One value per colour channel R, G, B (computed independently, as in the paper).
@@ -105,11 +105,12 @@ Scene load_scene(const std::filesystem::path& file);
 //                    | {legendre = [a0, a1, ...]}   Φ = (1/4π) Σ a_n P_n(μ)
 //                    | {power = [p0, p1, ...]}      Φ = (1/4π) Σ p_n μ^n
 //                    | {hg = g, order = N} | {hg = g, tol = 1e-4} (truncated Henyey-Greenstein)
-//                    | {file = "phase.json"} (`haze fit --phase` output, legendre_a)
+//                    | {pieces = [...]} | {file = "phase.json"} (`haze fit --phase` output)
+//              (the grammar shared with haze airlight: haze/input/grammar.hpp)
 //   background = number or [r, g, b] (radiance; default black)
 //   [[light]]  position, intensity (W/sr, number or [r, g, b]), axis,
 //              distribution = "isotropic" | "light-ball" | {spot = n} (ς^n, n even)
-//                           | {legendre = [b0, b1, ...]}
+//                           | {legendre = [b0, b1, ...]} | {power = [...]} | {pieces = [...]}
 //                           | {file = "profile.json"} (`haze fit` output: legendre_b, and
 //                             intensity.watt_per_sr as the default intensity)
 //   [[object]] shape = "plane" | "box" | "sphere" | "mesh", albedo (number or [r, g, b]),

@@ -1,0 +1,48 @@
+#pragma once
+// The one grammar of phase functions and light distributions, read from TOML scenes and JSON
+// queries alike (through Value and Reader, with the same messages):
+//   phase        = "isotropic" | "rayleigh" | "hazy-mie" | "murky-mie"
+//                | {legendre = [a0, ...]}   Φ = (1/4π) Σ a_n P_n(μ)
+//                | {power = [p0, ...]}      Φ = (1/4π) Σ p_n μ^n (scenes) or Σ p_n μ^n (queries,
+//                                           see PowerPhase)
+//                | {hg = g, order = N} | {hg = g, tol = t} | {hg = g} (t = 1e-4)
+//                | {pieces = [{from = c0, to = c1, legendre = [...]} | {..., power = [...]}, ...]}
+//                | {file = "phase.json"}    (`haze fit --phase` output)
+//   distribution = "isotropic" | "light-ball" | {spot = n} (ς^n, n even)
+//                | {spot = n, cutoff = c}   (ς^n on [c, 1], 0 below)
+//                | {legendre = [b0, ...]}   D = Σ b_n P_n(ς) | {power = [p0, ...]} D = Σ p_n ς^n
+//                | {pieces = [...]}         (as for a phase, legendre meaning Σ b_n P_n)
+//                | {file = "profile.json"}  (`haze fit` output; its intensity is returned)
+// Orders, exponents and coefficient counts are limited by input::max_order.
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "haze/airlight/piecewise.hpp"
+#include "haze/input/reader.hpp"
+#include "haze/input/value.hpp"
+
+namespace haze::input {
+
+// What a description read as.
+struct Function {
+  airlight::PiecewiseCosine f;
+  std::string name;          // for metadata: "rayleigh", "hg 0.5 order 8", "file d.json", ...
+  double watt_per_sr = -1;   // a light distribution file's intensity; -1 otherwise
+};
+
+// Reads a file named by {file = "..."}: returns its bytes and sets `shown` to the name to show
+// in messages. Throws std::exception with a one-line reason. Null: files are refused.
+using FileLoader = std::function<std::string(const std::string& name, std::string& shown)>;
+
+// The meaning of a phase {power = [...]}: scaled by 1/(4π) like legendre (scenes), or the
+// polynomial as written (haze airlight queries and their reference data).
+enum class PowerPhase { over_4pi, as_written };
+
+// Each reports its errors through `reader` and returns nullopt after any.
+std::optional<Function> read_phase(Reader& reader, const Value& v, const std::string& path,
+                                   const FileLoader& files, PowerPhase power = PowerPhase::over_4pi);
+std::optional<Function> read_distribution(Reader& reader, const Value& v, const std::string& path,
+                                          const FileLoader& files);
+
+}  // namespace haze::input
