@@ -37,8 +37,9 @@ int run_airlight() {
     bool failed = false;
     nlohmann::ordered_json out;
     if (too_long) {
-      out["error"] = "line " + std::to_string(line_no) + ": expected a line of at most " +
-                     std::to_string(haze::cli::max_query_line_bytes) + " bytes (16 MiB), got more";
+      out["error"] = haze::cli::query_error(line_no, "expected a line of at most " +
+                                                         std::to_string(haze::cli::max_query_line_bytes) +
+                                                         " bytes (16 MiB), got more");
       failed = true;
     } else {
       out = queries.evaluate(line, line_no, failed);
@@ -60,7 +61,7 @@ haze::cli::Registration reg{
           "   \"light\":{\"position\":[5,1,0], \"axis\":[0,-1,0], \"intensity\":1, \"distribution\":{\"spot\":10}},\n"
           "   \"medium\":{\"sigma_s\":0.1, \"sigma_a\":0.02, \"phase\":\"rayleigh\"}, \"method\":\"closed-form\"}\n"
           "Output per line: {\"L\": radiance, \"terms\": total order, \"bound\": B, \"method\": name}\n"
-          "or {\"error\": \"line N: ...\"}; the exit status is 1 if any line failed.\n"
+          "or {\"error\": \"<stdin>:N: error: ...\"}; the exit status is 1 if any line failed.\n"
           "Defaults: t0 0, t1 \"inf\", axis [0,0,1], intensity 1, distribution isotropic,\n"
           "sigma_a 0, phase isotropic, method closed-form. See the README for the full schema.");
       return [] { return run_airlight(); };

@@ -10,6 +10,7 @@
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/method.hpp"
+#include "haze/input/diagnostics.hpp"
 #include "haze/input/files.hpp"
 #include "haze/input/grammar.hpp"
 #include "haze/input/limits.hpp"
@@ -24,7 +25,9 @@ namespace al = haze::airlight;
 
 
 struct QueryError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit QueryError(const std::string& message, std::uint32_t column = 0)
+      : std::runtime_error(message), column(column) {}
+  std::uint32_t column;  // in the line, when known (JSON syntax errors)
 };
 
 // Rejects keys of `obj` not in `allowed`, listing every unknown key.
@@ -180,6 +183,10 @@ std::string valid_utf8(const std::string& text) {
 
 namespace haze::cli {
 
+std::string query_error(long long line_no, std::string_view message, std::uint32_t column) {
+  return haze::input::format_error("<stdin>", {static_cast<std::uint32_t>(line_no), column}, message);
+}
+
 AirlightQueries::AirlightQueries() = default;
 AirlightQueries::~AirlightQueries() = default;
 
@@ -191,8 +198,8 @@ nlohmann::ordered_json AirlightQueries::evaluate(std::string_view line, long lon
     try {
       q = json::parse(line.begin(), line.end());
     } catch (const json::parse_error& e) {
-      throw QueryError("column " + std::to_string(e.byte) + ": invalid JSON (" +
-                       std::string(e.what()).substr(std::string(e.what()).find(':') + 2) + ")");
+      throw QueryError("invalid JSON (" + std::string(e.what()).substr(std::string(e.what()).find(':') + 2) + ")",
+                       static_cast<std::uint32_t>(e.byte));
     }
     const Query query = parse_query(q);
     auto& method = m_methods[query.method];
@@ -216,9 +223,13 @@ nlohmann::ordered_json AirlightQueries::evaluate(std::string_view line, long lon
     out["terms"] = query.phase.order() + query.distribution.order();
     out["bound"] = scale * bound;
     out["method"] = method->name();
+  } catch (const QueryError& e) {
+    out = nlohmann::ordered_json::object();
+    out["error"] = valid_utf8(query_error(line_no, e.what(), e.column));
+    failed = true;
   } catch (const std::exception& e) {
     out = nlohmann::ordered_json::object();
-    out["error"] = valid_utf8("line " + std::to_string(line_no) + ": " + e.what());
+    out["error"] = valid_utf8(query_error(line_no, e.what()));
     failed = true;
   }
   return out;

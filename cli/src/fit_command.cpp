@@ -53,7 +53,7 @@ int run(const Options& o) {
                      o.profile.c_str(), profile.asymmetry_c_deg, 100 * profile.asymmetry, profile.asymmetry_gamma_deg);
     }
   } catch (const ParseError& e) {
-    std::fprintf(stderr, "haze fit: error: %s\n", e.what());
+    std::fprintf(stderr, "haze fit: error: %s\n", e.report().c_str());
     return haze::cli::exit_failure;
   }
   double peak = 0;

@@ -434,15 +434,15 @@ std::string read_file_bytes(const std::string& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw ParseError(path, 1, 1, "expected a regular file got '" + quote_for_message(path) + "'");
+    throw ParseError(path, 0, 0, "expected a regular file got '" + quote_for_message(path) + "'");
   if (!ec && std::filesystem::is_regular_file(status)) {
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
     if (!ec && size > max_input_file_bytes)
-      throw ParseError(path, 1, 1, "expected a file of at most " + std::to_string(max_input_file_bytes) +
+      throw ParseError(path, 0, 0, "expected a file of at most " + std::to_string(max_input_file_bytes) +
                                        " bytes (64 MiB) got " + std::to_string(size) + " bytes");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 1, 1, "expected a readable file got '" + quote_for_message(path) + "'");
+  if (!in) throw ParseError(path, 0, 0, "expected a readable file got '" + quote_for_message(path) + "'");
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
@@ -452,7 +452,7 @@ Photometry read_profile(const std::string& path, double tilt_deg) {
   const std::size_t dot = path.rfind('.');
   const std::string ext = dot == std::string::npos ? "" : detail::lower(path.substr(dot));
   if (ext != ".ies" && ext != ".ldt" && ext != ".csv")
-    throw ParseError(path, 1, 1, "expected a file name ending in .ies, .ldt or .csv got '" + quote_for_message(path) + "'");
+    throw ParseError(path, 0, 0, "expected a file name ending in .ies, .ldt or .csv got '" + quote_for_message(path) + "'");
   const std::string bytes = read_file_bytes(path);
   if (ext == ".ies") return parse_ies(bytes, path, tilt_deg);
   if (ext == ".ldt") return parse_ldt(bytes, path);

@@ -27,7 +27,16 @@ std::pair<int, int> TextScanner::line_col(std::size_t offset) const {
 
 void TextScanner::fail_at(std::size_t offset, const std::string& message) const {
   const auto [line, col] = line_col(std::min(offset, m_text.size()));
-  throw ParseError(m_file, line, col, message);
+  // The offending line for ParseError::report()'s caret (none past the last line).
+  std::optional<std::string> text;
+  if (static_cast<std::size_t>(line) <= m_line_starts.size()) {
+    const std::size_t start = m_line_starts[static_cast<std::size_t>(line) - 1];
+    std::size_t end = m_text.find('\n', start);
+    if (end == std::string_view::npos) end = m_text.size();
+    if (end > start && m_text[end - 1] == '\r') --end;
+    text = std::string(m_text.substr(start, end - start));
+  }
+  throw ParseError(m_file, line, col, message, std::move(text));
 }
 
 void TextScanner::fail(const Token& got, const std::string& expected) const {

@@ -17,12 +17,12 @@ namespace {
 void read_intensity(const nlohmann::json& j, const std::string& path, DistributionFile& d) {
   const auto i = j.find("intensity");
   if (i == j.end() || !i->is_object() || !i->contains("watt_per_sr") || !(*i)["watt_per_sr"].is_number())
-    throw ParseError(path, 1, 1, "expected \"intensity\": {\"watt_per_sr\": number} got " +
+    throw ParseError(path, 0, 0, "expected \"intensity\": {\"watt_per_sr\": number} got " +
                                      (i == j.end() ? std::string("none") : "'" + quote_for_message(i->dump()) + "'"));
   d.watt_per_sr = (*i)["watt_per_sr"].get<double>();
   if (i->contains("candela")) {
     if (!(*i)["candela"].is_number())
-      throw ParseError(path, 1, 1, "expected \"candela\": number in \"intensity\" got '" +
+      throw ParseError(path, 0, 0, "expected \"candela\": number in \"intensity\" got '" +
                                        quote_for_message((*i)["candela"].dump()) + "'");
     d.candela = (*i)["candela"].get<double>();
   }
@@ -45,43 +45,43 @@ DistributionFile parse_distribution_file(std::string_view bytes, const std::stri
   } catch (const nlohmann::json::out_of_range& e) {
     // A number beyond the range of a double ("1e999"; found by fuzzing, it escaped as
     // out_of_range). nlohmann gives no position for it.
-    throw ParseError(path, 1, 1, "expected JSON numbers within the range of a double got '" +
+    throw ParseError(path, 0, 0, "expected JSON numbers within the range of a double got '" +
                                      quote_for_message(e.what()) + "'");
   }
   // Every field's type is checked before it is read: nlohmann's value() and get() throw their own
   // type_error for a field of another type (found by fuzzing: "kind": 0 escaped as type_error).
-  if (!j.is_object()) throw ParseError(path, 1, 1, "expected a JSON object got '" + quote_for_message(j.dump()) + "'");
+  if (!j.is_object()) throw ParseError(path, 0, 0, "expected a JSON object got '" + quote_for_message(j.dump()) + "'");
   DistributionFile d;
   const std::string kind = j.contains("kind") && j["kind"].is_string() ? j["kind"].get<std::string>() : "";
   if (expect != DistributionKind::any) {
     const char* want = expect == DistributionKind::phase ? "phase_function" : "light_distribution";
     if (kind != want)
-      throw ParseError(path, 1, 1, std::string("expected a file written by haze fit with \"kind\": \"") + want +
+      throw ParseError(path, 0, 0, std::string("expected a file written by haze fit with \"kind\": \"") + want +
                                        "\" got '" + quote_for_message(kind) + "'");
   } else if (kind != "light_distribution" && kind != "phase_function") {
-    throw ParseError(path, 1, 1, "expected \"kind\": \"light_distribution\" or \"phase_function\" got '" +
+    throw ParseError(path, 0, 0, "expected \"kind\": \"light_distribution\" or \"phase_function\" got '" +
                                      quote_for_message(kind) + "'");
   }
   d.phase = kind == "phase_function";
   if (!d.phase && j.contains("form") && j["form"] == "compact") {
     // {"pieces": [{"from", "to", "legendre"}, ...]}
     if (!j.contains("pieces") || !j["pieces"].is_array() || j["pieces"].empty())
-      throw ParseError(path, 1, 1, "expected a non-empty array \"pieces\" in a compact file got none");
+      throw ParseError(path, 0, 0, "expected a non-empty array \"pieces\" in a compact file got none");
     for (const auto& piece : j["pieces"]) {
       if (!piece.is_object() || !piece.contains("from") || !piece.contains("to") || !piece.contains("legendre") ||
           !piece["from"].is_number() || !piece["to"].is_number() || !piece["legendre"].is_array() ||
           piece["legendre"].empty() ||
           piece["legendre"].size() > static_cast<std::size_t>(max_order) + 1)
-        throw ParseError(path, 1, 1, "expected pieces {\"from\": number, \"to\": number, \"legendre\": [numbers]} got '" +
+        throw ParseError(path, 0, 0, "expected pieces {\"from\": number, \"to\": number, \"legendre\": [numbers]} got '" +
                                          quote_for_message(piece.dump()) + "'");
       DistributionFile::Piece p;
       p.from = piece["from"].get<double>();
       p.to = piece["to"].get<double>();
       if (!(p.from >= -1 && p.from < p.to && p.to <= 1))
-        throw ParseError(path, 1, 1, "expected a piece with -1 <= from < to <= 1 got '" + quote_for_message(piece.dump()) + "'");
+        throw ParseError(path, 0, 0, "expected a piece with -1 <= from < to <= 1 got '" + quote_for_message(piece.dump()) + "'");
       for (const auto& v : piece["legendre"]) {
         if (!v.is_number())
-          throw ParseError(path, 1, 1, "expected numbers in \"legendre\" of a piece got '" + quote_for_message(v.dump()) + "'");
+          throw ParseError(path, 0, 0, "expected numbers in \"legendre\" of a piece got '" + quote_for_message(v.dump()) + "'");
         p.legendre.push_back(v.get<double>());
       }
       d.pieces.push_back(std::move(p));
@@ -91,13 +91,13 @@ DistributionFile parse_distribution_file(std::string_view bytes, const std::stri
   }
   const char* key = d.phase ? "legendre_a" : "legendre_b";
   if (!j.contains(key) || !j[key].is_array() || j[key].empty())
-    throw ParseError(path, 1, 1, std::string("expected a non-empty array \"") + key + "\" got none");
+    throw ParseError(path, 0, 0, std::string("expected a non-empty array \"") + key + "\" got none");
   if (j[key].size() > static_cast<std::size_t>(max_order) + 1)
-    throw ParseError(path, 1, 1, std::string("expected at most ") + std::to_string(max_order + 1) +
+    throw ParseError(path, 0, 0, std::string("expected at most ") + std::to_string(max_order + 1) +
                                      " values in \"" + key + "\" (order " + std::to_string(max_order) +
                                      ") got " + std::to_string(j[key].size()));
   for (const auto& v : j[key]) {
-    if (!v.is_number()) throw ParseError(path, 1, 1, std::string("expected numbers in \"") + key + "\" got '" + quote_for_message(v.dump()) + "'");
+    if (!v.is_number()) throw ParseError(path, 0, 0, std::string("expected numbers in \"") + key + "\" got '" + quote_for_message(v.dump()) + "'");
     d.legendre.push_back(v.get<double>());
   }
   if (d.phase) {

@@ -39,7 +39,7 @@ std::optional<DistributionFile> fit_file(Reader& reader, const Value& v, const s
   try {
     return parse_distribution_file(text, shown, phase ? DistributionKind::phase : DistributionKind::light);
   } catch (const ParseError& e) {
-    const bool at = e.line() > 1 || e.column() > 1;  // 1:1: a missing or malformed field
+    const bool at = e.line() > 0;  // none for a missing or malformed field
     reader.error(v.position(), path + ": cannot read \"" + shown + "\"" +
                                    (at ? " at line " + std::to_string(e.line()) + ", column " + std::to_string(e.column())
                                        : "") +

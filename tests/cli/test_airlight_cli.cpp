@@ -51,8 +51,8 @@ TEST(AirlightCli, OneLinePerQueryAndErrorsByLine) {
   EXPECT_EQ(o.status, 1);
   ASSERT_EQ(o.lines.size(), 4u);
   EXPECT_EQ(o.lines[1],
-            R"j({"error":"line 2: unknown keys 'bar', 'foo' in query (expected: eye, dir, t0, t1, light, medium, method, tol, id)"})j");
-  EXPECT_EQ(o.lines[2].rfind(R"j({"error":"line 3: column 13: invalid JSON)j", 0), 0u) << o.lines[2];
+            R"j({"error":"<stdin>:2: error: unknown keys 'bar', 'foo' in query (expected: eye, dir, t0, t1, light, medium, method, tol, id)"})j");
+  EXPECT_EQ(o.lines[2].rfind(R"j({"error":"<stdin>:3:13: error: invalid JSON)j", 0), 0u) << o.lines[2];
   EXPECT_EQ(o.lines[0], o.lines[3]);  // later lines are unaffected by the bad ones
   EXPECT_EQ(o.lines[0].rfind(R"j({"L":)j", 0), 0u) << o.lines[0];
 }
@@ -78,9 +78,9 @@ TEST(AirlightCli, RequestedTolerance) {
   EXPECT_EQ(nlohmann::json::parse(o.lines[1])["method"], "graded:0.001");
   EXPECT_EQ(nlohmann::json::parse(o.lines[2])["method"], "gk:1e-09");
   EXPECT_EQ(o.lines[3], o.lines[0]);  // closed-form runs at full precision whatever tol
-  EXPECT_EQ(o.lines[4], R"j({"error":"line 5: tol: method 'gauss:16' takes no tolerance (its accuracy is what its count buys); closed-form, graded and gk take one"})j");
-  EXPECT_EQ(o.lines[5], R"j({"error":"line 6: tol: method 'gk:1e-3' names its tolerance already; give 'gk' with a tolerance, or the method alone"})j");
-  EXPECT_EQ(o.lines[6], R"j({"error":"line 7: tol: tol must be a number in [1e-14, 0.1], got 0.5"})j");
+  EXPECT_EQ(o.lines[4], R"j({"error":"<stdin>:5: error: tol: method 'gauss:16' takes no tolerance (its accuracy is what its count buys); closed-form, graded and gk take one"})j");
+  EXPECT_EQ(o.lines[5], R"j({"error":"<stdin>:6: error: tol: method 'gk:1e-3' names its tolerance already; give 'gk' with a tolerance, or the method alone"})j");
+  EXPECT_EQ(o.lines[6], R"j({"error":"<stdin>:7: error: tol: tol must be a number in [1e-14, 0.1], got 0.5"})j");
 }
 
 TEST(AirlightCli, ValidationMessages) {
@@ -92,15 +92,15 @@ TEST(AirlightCli, ValidationMessages) {
       R"j({"eye":[0,0,0],"dir":[1,0,0],"light":{"position":[5,1,0]},"medium":{"sigma_s":0.1},"method":"magic"})j" "\n"
       R"j({"eye":[0,0],"dir":[1,0,0],"light":{"position":[5,1,0]},"medium":{"sigma_s":0.1}})j" "\n");
   ASSERT_EQ(o.lines.size(), 6u);
-  EXPECT_EQ(o.lines[0], R"j({"error":"line 1: dir: must not be the zero vector"})j");
+  EXPECT_EQ(o.lines[0], R"j({"error":"<stdin>:1: error: dir: must not be the zero vector"})j");
   EXPECT_EQ(o.lines[1],
-            R"j({"error":"line 2: light.distribution.spot: expected an even exponent (ς^n with n odd is negative behind the light; add \"cutoff\": 0 for a one-sided spot), got 3"})j");
-  EXPECT_EQ(o.lines[2], R"j({"error":"line 3: t1: must be ≥ t0 (or \"inf\")"})j");
+            R"j({"error":"<stdin>:2: error: light.distribution.spot: expected an even exponent (ς^n with n odd is negative behind the light; add \"cutoff\": 0 for a one-sided spot), got 3"})j");
+  EXPECT_EQ(o.lines[2], R"j({"error":"<stdin>:3: error: t1: must be ≥ t0 (or \"inf\")"})j");
   EXPECT_EQ(o.lines[3],
-            R"j({"error":"line 4: medium.phase: expected either order or tol with hg, not both"})j");
-  EXPECT_EQ(o.lines[4].rfind(R"j({"error":"line 5: method: unknown method 'magic' (expected one of: )j", 0), 0u)
+            R"j({"error":"<stdin>:4: error: medium.phase: expected either order or tol with hg, not both"})j");
+  EXPECT_EQ(o.lines[4].rfind(R"j({"error":"<stdin>:5: error: method: unknown method 'magic' (expected one of: )j", 0), 0u)
       << o.lines[4];
-  EXPECT_EQ(o.lines[5], R"j({"error":"line 6: eye: expected an array of 3 numbers, got [0,0]"})j");
+  EXPECT_EQ(o.lines[5], R"j({"error":"<stdin>:6: error: eye: expected an array of 3 numbers, got [0,0]"})j");
 }
 
 // Phase functions and distributions are read by the scenes' grammar (haze::input): the same
@@ -114,11 +114,11 @@ TEST(AirlightCli, SharedGrammarMessages) {
       q + R"j(},"medium":{"sigma_s":0.1,"phase":{"hg":0.5}}})j" "\n");
   ASSERT_EQ(o.lines.size(), 4u);
   EXPECT_EQ(o.lines[0],
-            R"j({"error":"line 1: medium.phase: unknown phase function \"fog\"; expected \"isotropic\", \"rayleigh\", \"hazy-mie\", \"murky-mie\", {\"legendre\": [...]}, {\"power\": [...]}, {\"hg\": g, \"order\": N}, {\"hg\": g, \"tol\": t}, {\"pieces\": [...]} or {\"file\": \"fit.json\"}"})j");
+            R"j({"error":"<stdin>:1: error: medium.phase: unknown phase function \"fog\"; expected \"isotropic\", \"rayleigh\", \"hazy-mie\", \"murky-mie\", {\"legendre\": [...]}, {\"power\": [...]}, {\"hg\": g, \"order\": N}, {\"hg\": g, \"tol\": t}, {\"pieces\": [...]} or {\"file\": \"fit.json\"}"})j");
   EXPECT_EQ(o.lines[1],
-            R"j({"error":"line 2: light.distribution: unknown key 'order' in a distribution table; expected one of: spot, cutoff, legendre, power, pieces, file"})j");
+            R"j({"error":"<stdin>:2: error: light.distribution: unknown key 'order' in a distribution table; expected one of: spot, cutoff, legendre, power, pieces, file"})j");
   EXPECT_EQ(o.lines[2],
-            R"j({"error":"line 3: light.distribution.pieces[0]: expected a piece {\"from\": c0, \"to\": c1, \"legendre\": [...]} or {\"from\": c0, \"to\": c1, \"power\": [...]}, without to"})j");
+            R"j({"error":"<stdin>:3: error: light.distribution.pieces[0]: expected a piece {\"from\": c0, \"to\": c1, \"legendre\": [...]} or {\"from\": c0, \"to\": c1, \"power\": [...]}, without to"})j");
   EXPECT_EQ(o.lines[3].rfind(R"j({"L":)j", 0), 0u) << o.lines[3];  // hg alone: tol 1e-4, as in a scene
 }
 
@@ -189,7 +189,7 @@ TEST(AirlightCli, StudyMethodsBySelection) {
   EXPECT_EQ(o.status, 1);
   ASSERT_EQ(o.lines.size(), 5u);
   EXPECT_EQ(o.lines[1],
-            R"j({"error":"line 2: sun2005 (Sun et al. 2005) models an isotropic phase function and an isotropic light only (got phase order 2, light order 0)"})j");
+            R"j({"error":"<stdin>:2: error: sun2005 (Sun et al. 2005) models an isotropic phase function and an isotropic light only (got phase order 2, light order 0)"})j");
   const auto sun = nlohmann::json::parse(o.lines[0]), taylor = nlohmann::json::parse(o.lines[2]);
   const auto cf_rayleigh = nlohmann::json::parse(o.lines[3]), cf_iso = nlohmann::json::parse(o.lines[4]);
   EXPECT_EQ(sun["method"], "sun2005");

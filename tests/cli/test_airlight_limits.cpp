@@ -39,7 +39,7 @@ TEST(AirlightLimits, LongLine) {
   const auto lines = run(std::string((16u << 20) + 1, ' ') + "\n" + good + "\n", status);
   EXPECT_EQ(status, 1);
   ASSERT_EQ(lines.size(), 2u);
-  EXPECT_EQ(lines[0], R"j({"error":"line 1: expected a line of at most 16777216 bytes (16 MiB), got more"})j");
+  EXPECT_EQ(lines[0], R"j({"error":"<stdin>:1: error: expected a line of at most 16777216 bytes (16 MiB), got more"})j");
   EXPECT_EQ(lines[1].rfind(R"j({"L":)j", 0), 0u) << lines[1];
 }
 
@@ -52,7 +52,7 @@ TEST(AirlightLimits, Order) {
                          status);
   EXPECT_EQ(status, 1);
   ASSERT_EQ(lines.size(), 1u);
-  EXPECT_EQ(lines[0], R"j({"error":"line 1: light.distribution.legendre: expected at most 1025 coefficients (order 1024), got 1026"})j");
+  EXPECT_EQ(lines[0], R"j({"error":"<stdin>:1: error: light.distribution.legendre: expected at most 1025 coefficients (order 1024), got 1026"})j");
 }
 
 }  // namespace

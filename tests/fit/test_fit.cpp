@@ -156,13 +156,13 @@ TEST(FitPhase, MalformedTableMessages) {
     parse_phase_table("mu,p\n-1,1\n0.5,2\n", "t.csv");
     FAIL();
   } catch (const ParseError& e) {
-    EXPECT_STREQ(e.what(), "t.csv:3:1: expected last cosine 1 (the table must cover [-1, 1]) got '0.5'");
+    EXPECT_STREQ(e.what(), "t.csv:3:1: error: expected last cosine 1 (the table must cover [-1, 1]) got '0.5'");
   }
   try {
     parse_phase_table("theta_deg,p\n0,1\n90,-2\n180,1\n", "t.csv");
     FAIL();
   } catch (const ParseError& e) {
-    EXPECT_STREQ(e.what(), "t.csv:3:4: expected phase value (number >= 0) got '-2'");
+    EXPECT_STREQ(e.what(), "t.csv:3:4: error: expected phase value (number >= 0) got '-2'");
   }
 }
 

@@ -100,7 +100,9 @@ TEST(FitCli, MalformedProfileExitsOneWithPosition) {
   }
   const RunResult r = run(bad + " -o " + temp_dir() + "/bad.json");
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.err, "haze fit: error: " + bad + ":7:5: expected candela value (number >= 0) got 'oops'\n");
+  EXPECT_EQ(r.err, "haze fit: error: " + bad + ":7:5: error: expected candela value (number >= 0) got 'oops'\n"
+                   "1 2 oops\n"
+                   "    ^\n");
   EXPECT_TRUE(slurp(temp_dir() + "/bad.json").empty());  // nothing written
 }
 

@@ -32,10 +32,10 @@ TEST(FitLimits, FileSize) {
   std::ofstream(f) << "";
   fs::resize_file(f, haze::fit::max_input_file_bytes + 1);  // sparse: quick
   EXPECT_EQ(error_of([&] { haze::fit::read_profile(f.string()); }),
-            f.string() + ":1:1: expected a file of at most 67108864 bytes (64 MiB) got 67108865 bytes");
+            f.string() + ": error: expected a file of at most 67108864 bytes (64 MiB) got 67108865 bytes");
   fs::remove(f);
   EXPECT_EQ(error_of([&] { haze::fit::read_file_bytes("/dev/zero"); }),
-            "/dev/zero:1:1: expected a regular file got '/dev/zero'");
+            "/dev/zero: error: expected a regular file got '/dev/zero'");
 }
 
 TEST(FitLimits, DistributionOrder) {
@@ -44,7 +44,7 @@ TEST(FitLimits, DistributionOrder) {
   EXPECT_EQ(error_of([&] {
               haze::fit::parse_distribution_file(R"({"kind":"phase_function","legendre_a":[)" + c + "]}", "p.json");
             }),
-            "p.json:1:1: expected at most 1025 values in \"legendre_a\" (order 1024) got 1026");
+            "p.json: error: expected at most 1025 values in \"legendre_a\" (order 1024) got 1026");
   // Order 1024 itself is read.
   const auto d = haze::fit::parse_distribution_file(
       R"({"kind":"phase_function","legendre_a":[)" + c.substr(0, c.size() - 2) + "]}", "p.json");

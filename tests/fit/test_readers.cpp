@@ -185,50 +185,50 @@ const std::string good_head = "IESNA:LM-63-2002\n[TEST] t\nTILT=NONE\n";
 
 TEST(MalformedIes, ExactMessages) {
   EXPECT_EQ(ies_error("IESNA:LM-63-2077\nTILT=NONE\n"),
-            "bad.ies:1:1: expected IES version line IESNA91, IESNA:LM-63-1995, IESNA:LM-63-2002 or "
+            "bad.ies:1:1: error: expected IES version line IESNA91, IESNA:LM-63-1995, IESNA:LM-63-2002 or "
             "IES:LM-63-2019 got 'IESNA:LM-63-2077'");
-  EXPECT_EQ(ies_error("IESNA:LM-63-2002\n[TEST] t\n"), "bad.ies:3:1: expected a 'TILT=' line got end of file");
+  EXPECT_EQ(ies_error("IESNA:LM-63-2002\n[TEST] t\n"), "bad.ies:3:1: error: expected a 'TILT=' line got end of file");
   EXPECT_EQ(ies_error("IESNA:LM-63-2002\n  TILT=lamp.tlt\n"),
-            "bad.ies:2:8: expected TILT=NONE or TILT=INCLUDE (a separate TILT file is not supported; copy "
+            "bad.ies:2:8: error: expected TILT=NONE or TILT=INCLUDE (a separate TILT file is not supported; copy "
             "its data into the profile with TILT=INCLUDE) got 'lamp.tlt'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 x 1 1 1 0 0 0\n"),
-            "bad.ies:4:8: expected number of vertical angles (integer >= 2) got 'x'");
+            "bad.ies:4:8: error: expected number of vertical angles (integer >= 2) got 'x'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 2 1 0 0 0\n"),
-            "bad.ies:4:12: expected photometric type 1 (type C); type B files are not supported, convert "
+            "bad.ies:4:12: error: expected photometric type 1 (type C); type B files are not supported, convert "
             "them to type C got '2'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 3 1 0 0 0\n"),
-            "bad.ies:4:12: expected photometric type 1 (type C); type A files are not supported, convert "
+            "bad.ies:4:12: error: expected photometric type 1 (type C); type A files are not supported, convert "
             "them to type C got '3'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 1 1 0 0 0\n1 1 10\n0 45 30\n0\n1 2 3\n"),
-            "bad.ies:6:6: expected vertical angle greater than the previous one (45) got '30'");
+            "bad.ies:6:6: error: expected vertical angle greater than the previous one (45) got '30'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 1 1 0 0 0\n1 1 10\n0 45 90\n0\n1 -2 3\n"),
-            "bad.ies:8:3: expected candela value (number >= 0) got '-2'");
+            "bad.ies:8:3: error: expected candela value (number >= 0) got '-2'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 1 1 0 0 0\n1 1 10\n0 45 90\n0\n1 2\n"),
-            "bad.ies:9:1: expected candela value (number >= 0) got end of file");
+            "bad.ies:9:1: error: expected candela value (number >= 0) got end of file");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 1 1 0 0 0\n1 1 10\n0 45 90\n0\n1 2 3 4\n"),
-            "bad.ies:8:7: expected end of file after 3 candela values got '4'");
+            "bad.ies:8:7: error: expected end of file after 3 candela values got '4'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 2 1 1 0 0 0\n1 1 10\n0 45 90\n0 120\n1 2 3 4 5 6\n"),
-            "bad.ies:7:3: expected last horizontal angle 90, 180 or above 180 (type C) got '120'");
+            "bad.ies:7:3: error: expected last horizontal angle 90, 180 or above 180 (type C) got '120'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 1 1 0 0 0\n1 1 10\n10 45 90\n0\n1 2 3\n"),
-            "bad.ies:6:1: expected first vertical angle 0 or 90 (type C) got '10'");
+            "bad.ies:6:1: error: expected first vertical angle 0 or 90 (type C) got '10'");
   // Non-printable bytes are escaped in the message.
   EXPECT_EQ(ies_error(good_head + "1 -1 \xff\x01 3 1 1 1 0 0 0\n"),
-            "bad.ies:4:6: expected candela multiplier (number > 0) got '\\xff\\x01'");
+            "bad.ies:4:6: error: expected candela multiplier (number > 0) got '\\xff\\x01'");
   // CRLF does not shift columns.
   EXPECT_EQ(ies_error("IESNA:LM-63-2002\r\nTILT=NONE\r\n1 -1 1 3 1 1 1 0 0 0\r\n1 0.5 10\r\n0 45 90\r\n0\r\n1 2 z\r\n"),
-            "bad.ies:7:5: expected candela value (number >= 0) got 'z'");
+            "bad.ies:7:5: error: expected candela value (number >= 0) got 'z'");
 }
 
 TEST(MalformedLdt, ExactMessages) {
   std::string head = "co\n1\n7\n";
-  EXPECT_EQ(ldt_error(head), "bad.ldt:3:1: expected symmetry indicator Isym (integer 0 to 4) got '7'");
-  EXPECT_EQ(ldt_error("co\n1\n"), "bad.ldt:3:1: expected symmetry indicator Isym (integer 0 to 4) got end of file");
+  EXPECT_EQ(ldt_error(head), "bad.ldt:3:1: error: expected symmetry indicator Isym (integer 0 to 4) got '7'");
+  EXPECT_EQ(ldt_error("co\n1\n"), "bad.ldt:3:1: error: expected symmetry indicator Isym (integer 0 to 4) got end of file");
   std::string text = read_file_bytes(data_dir + "ldt_isym2.ldt");
   // Replace the first intensity with a word: line 42 + 24 C angles + 73 gamma angles + 1.
   std::size_t pos = 0;
   for (int l = 0; l < 42 + 24 + 73; ++l) pos = text.find('\n', pos) + 1;
   text.replace(pos, text.find('\r', pos) - pos, "abc");
-  EXPECT_EQ(ldt_error(text), "bad.ldt:140:1: expected luminous intensity in cd/klm (number >= 0) got 'abc'");
+  EXPECT_EQ(ldt_error(text), "bad.ldt:140:1: error: expected luminous intensity in cd/klm (number >= 0) got 'abc'");
 }
 
 TEST(MalformedCsv, ExactMessages) {
@@ -240,10 +240,10 @@ TEST(MalformedCsv, ExactMessages) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(csv_error("angle,cd\n0,10\n5,x\n"), "bad.csv:3:3: expected intensity in cd (number >= 0) got 'x'");
-  EXPECT_EQ(csv_error("0,10\n5,1,2\n"), "bad.csv:2:5: expected 2 fields (angle in degrees, intensity in cd) got '2'");
-  EXPECT_EQ(csv_error("3,10\n5,1\n"), "bad.csv:1:1: expected first angle 0 (the axis) got '3'");
-  EXPECT_EQ(csv_error("0,10\n0,1\n"), "bad.csv:2:1: expected angle greater than the previous one (0) got '0'");
+  EXPECT_EQ(csv_error("angle,cd\n0,10\n5,x\n"), "bad.csv:3:3: error: expected intensity in cd (number >= 0) got 'x'");
+  EXPECT_EQ(csv_error("0,10\n5,1,2\n"), "bad.csv:2:5: error: expected 2 fields (angle in degrees, intensity in cd) got '2'");
+  EXPECT_EQ(csv_error("3,10\n5,1\n"), "bad.csv:1:1: error: expected first angle 0 (the axis) got '3'");
+  EXPECT_EQ(csv_error("0,10\n0,1\n"), "bad.csv:2:1: error: expected angle greater than the previous one (0) got '0'");
 }
 
 TEST(ReadProfile, UnknownExtensionAndMissingFile) {
@@ -251,13 +251,13 @@ TEST(ReadProfile, UnknownExtensionAndMissingFile) {
     read_profile("x.txt");
     FAIL();
   } catch (const ParseError& e) {
-    EXPECT_STREQ(e.what(), "x.txt:1:1: expected a file name ending in .ies, .ldt or .csv got 'x.txt'");
+    EXPECT_STREQ(e.what(), "x.txt: error: expected a file name ending in .ies, .ldt or .csv got 'x.txt'");
   }
   try {
     read_profile("/nonexistent/x.ies");
     FAIL();
   } catch (const ParseError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/x.ies:1:1: expected a readable file got '/nonexistent/x.ies'");
+    EXPECT_STREQ(e.what(), "/nonexistent/x.ies: error: expected a readable file got '/nonexistent/x.ies'");
   }
 }
 

@@ -88,7 +88,7 @@ TEST(LdtSymmetry, Isym3NeedsTheC270StartPlane) {
     FAIL() << "no error";
   } catch (const ParseError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "bad.ldt:46:1: expected C angle 270 (Isym 3 stores C planes from C270 through C0 to C90) got '260'");
+              "bad.ldt:46:1: error: expected C angle 270 (Isym 3 stores C planes from C270 through C0 to C90) got '260'");
   }
 }
 
@@ -124,15 +124,15 @@ std::string ies_error(const std::string& text, double tilt) {
 
 TEST(IesTilt, TiltOutsideTheTableAndBadFactorsAreErrors) {
   EXPECT_EQ(ies_error(tilted, 95),
-            "t.ies:6:6: expected TILT angles that cover the luminaire tilt of 95 degrees (haze fit --tilt) got '90'");
+            "t.ies:6:6: error: expected TILT angles that cover the luminaire tilt of 95 degrees (haze fit --tilt) got '90'");
   EXPECT_EQ(ies_error(tilted, -5),
-            "t.ies:6:1: expected TILT angles that cover the luminaire tilt of -5 degrees (haze fit --tilt) got '0'");
+            "t.ies:6:1: error: expected TILT angles that cover the luminaire tilt of -5 degrees (haze fit --tilt) got '0'");
   std::string bad = tilted;
   bad.replace(bad.find("1 0.8 0.5"), 9, "1 -0.8 0.5");
-  EXPECT_EQ(ies_error(bad, 0), "t.ies:7:3: expected TILT multiplying factor (number >= 0) got '-0.8'");
+  EXPECT_EQ(ies_error(bad, 0), "t.ies:7:3: error: expected TILT multiplying factor (number >= 0) got '-0.8'");
   bad = tilted;
   bad.replace(bad.find("0 45 90"), 7, "0 45 40");
-  EXPECT_EQ(ies_error(bad, 0), "t.ies:6:6: expected TILT angle greater than the previous one (45) got '40'");
+  EXPECT_EQ(ies_error(bad, 0), "t.ies:6:6: error: expected TILT angle greater than the previous one (45) got '40'");
 }
 
 TEST(IesTilt, HazeFitTiltOptionScalesTheIntensity) {

@@ -58,7 +58,7 @@ void write_file_atomically(const std::string& path, const std::string& text);
 // A distribution file read back (input::DistributionFile, read by the one reader in haze::input
 // that scenes use too): its Legendre coefficients (b_n or a_n) and the intensity scale in W/sr
 // (light; 1/(4π) for a phase function). Throws ParseError for a file that is not valid JSON or
-// lacks the fields (line and column of the JSON error; 1:1 for a missing field).
+// lacks the fields (line and column of the JSON error; no position for a missing field).
 using input::DistributionFile;
 DistributionFile read_distribution_file(const std::string& path);
 // The same from the file's bytes (input::parse_distribution_file); `file` names it in messages.

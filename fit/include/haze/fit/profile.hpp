@@ -78,7 +78,7 @@ Photometry parse_ldt(std::string_view text, const std::string& file);
 Photometry parse_csv_profile(std::string_view text, const std::string& file);
 
 // Reads `path` choosing the reader from its extension (.ies, .ldt, .csv, any case).
-// Throws ParseError (also for an unreadable file or unknown extension, at line 1 column 1).
+// Throws ParseError (also for an unreadable file or unknown extension, without a position).
 // `tilt_deg` is parse_ies's (IES files only; EULUMDAT and CSV files carry no tilt factors).
 Photometry read_profile(const std::string& path, double tilt_deg = 0);
 
@@ -87,7 +87,7 @@ Photometry read_profile(const std::string& path, double tilt_deg = 0);
 // (EULUMDAT's 3600 × 18001 values) would be larger, and those are refused.
 inline constexpr std::uintmax_t max_input_file_bytes = input::max_file_bytes;
 
-// The bytes of a regular file of at most max_input_file_bytes. Throws ParseError at 1:1 if it
+// The bytes of a regular file of at most max_input_file_bytes. Throws ParseError (no position) if it
 // cannot be read, is not a regular file (a directory, a device, a pipe) or is larger.
 std::string read_file_bytes(const std::string& path);
 

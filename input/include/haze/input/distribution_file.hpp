@@ -30,7 +30,7 @@ enum class DistributionKind { any, light, phase };
 
 // The file from its bytes; `file` names it in messages. The order (coefficients − 1) is at
 // most input::max_order. Throws ParseError for a file that is not valid JSON (line and
-// column of the JSON error), lacks the fields or is not of the kind `expect` (1:1).
+// column of the JSON error), lacks the fields or is not of the kind `expect` (no position: line 0).
 DistributionFile parse_distribution_file(std::string_view bytes, const std::string& file,
                                          DistributionKind expect = DistributionKind::any);
 
