@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 
 #include "haze/airlight/cosine_polynomial.hpp"
@@ -100,25 +101,45 @@ std::optional<al::PiecewiseCosine> pieces(Reader& reader, const Value& v, const 
   return al::PiecewiseCosine::from_pieces(std::move(out));
 }
 
+// A function by name.
+struct Named {
+  const char* name;
+  al::PiecewiseCosine (*make)();
+};
+
+// The part of a phase or distribution that is not a table: one of `names`, or an error (an
+// unknown name, or a value neither a string nor a table). True when `v` was handled so.
+bool by_name(Reader& reader, const Value& v, const std::string& path, const char* what,
+             std::span<const Named> names, const std::string& expected, std::optional<Function>& out) {
+  if (v.is_string()) {
+    const std::string name = v.string();
+    for (const Named& n : names)
+      if (name == n.name) {
+        out = Function{n.make(), name};
+        return true;
+      }
+    reader.error(v.position(), path + ": unknown " + what + " \"" + name + "\"; expected " + expected);
+    return true;
+  }
+  if (!v.is_table()) {
+    reader.fail(v, path, expected);
+    return true;
+  }
+  return false;
+}
+
 std::optional<Function> phase(Reader& reader, const Value& v, const std::string& path, const FileLoader& files,
                               PowerPhase power) {
   static constexpr std::string_view table_keys[] = {"legendre", "power", "hg", "order", "tol", "pieces", "file"};
   const std::string expected = reader.spell(
       "\"isotropic\", \"rayleigh\", \"hazy-mie\", \"murky-mie\", {legendre = [...]}, "
       "{power = [...]}, {hg = g, order = N}, {hg = g, tol = t}, {pieces = [...]} or {file = \"fit.json\"}");
-  if (v.is_string()) {
-    const std::string name = v.string();
-    if (name == "isotropic") return Function{al::phase::isotropic(), name};
-    if (name == "rayleigh") return Function{al::phase::rayleigh(), name};
-    if (name == "hazy-mie") return Function{al::phase::hazy_mie(), name};
-    if (name == "murky-mie") return Function{al::phase::murky_mie(), name};
-    reader.error(v.position(), path + ": unknown phase function \"" + name + "\"; expected " + expected);
-    return std::nullopt;
-  }
-  if (!v.is_table()) {
-    reader.fail(v, path, expected);
-    return std::nullopt;
-  }
+  static constexpr Named names[] = {{"isotropic", [] { return al::PiecewiseCosine(al::phase::isotropic()); }},
+                                    {"rayleigh", [] { return al::PiecewiseCosine(al::phase::rayleigh()); }},
+                                    {"hazy-mie", [] { return al::PiecewiseCosine(al::phase::hazy_mie()); }},
+                                    {"murky-mie", [] { return al::PiecewiseCosine(al::phase::murky_mie()); }}};
+  std::optional<Function> out;
+  if (by_name(reader, v, path, "phase function", names, expected, out)) return out;
   TableReader r(reader, v, path);
   const auto leg = r.take("legendre"), pow = r.take("power"), hg = r.take("hg"), pcs = r.take("pieces"),
              file = r.take("file");
@@ -129,7 +150,6 @@ std::optional<Function> phase(Reader& reader, const Value& v, const std::string&
     r.finish(table_keys, {}, "", "a phase table");
     return std::nullopt;
   }
-  std::optional<Function> out;
   const char* used_key = leg ? "legendre" : pow ? "power" : hg ? "hg" : pcs ? "pieces" : "file";
   if (file) {
     if (auto f = fit_file(reader, *file, r.key_path("file"), true, files))
@@ -175,22 +195,15 @@ std::optional<Function> distribution(Reader& reader, const Value& v, const std::
   const std::string expected = reader.spell(
       "\"isotropic\", \"light-ball\", {spot = n}, {spot = n, cutoff = c}, {legendre = [...]}, {power = [...]}, "
       "{pieces = [...]} or {file = \"name.json\"}");
-  if (v.is_string()) {
-    const std::string name = v.string();
-    if (name == "isotropic") return Function{al::distribution::isotropic(), name};
-    if (name == "light-ball") return Function{al::distribution::light_ball(), name};
-    reader.error(v.position(), path + ": unknown distribution \"" + name + "\"; expected " + expected);
-    return std::nullopt;
-  }
-  if (!v.is_table()) {
-    reader.fail(v, path, expected);
-    return std::nullopt;
-  }
+  static constexpr Named names[] = {
+      {"isotropic", [] { return al::PiecewiseCosine(al::distribution::isotropic()); }},
+      {"light-ball", [] { return al::PiecewiseCosine(al::distribution::light_ball()); }}};
+  std::optional<Function> out;
+  if (by_name(reader, v, path, "distribution", names, expected, out)) return out;
   TableReader r(reader, v, path);
   const auto spot = r.take("spot"), leg = r.take("legendre"), pow = r.take("power"), pcs = r.take("pieces"),
              file = r.take("file"), cutoff = r.take("cutoff");
   const int forms = spot.has_value() + leg.has_value() + pow.has_value() + pcs.has_value() + file.has_value();
-  std::optional<Function> out;
   if (cutoff && !spot) {
     reader.error(cutoff->position(), r.key_path("cutoff") + ": " + reader.spell("a cutoff needs spot = n in the same table"));
   } else if (forms != 1) {
