@@ -109,6 +109,13 @@ TEST(Scene, PhaseForms) {
   EXPECT_NEAR(phase_at("{hg = 0.5}", 0.3), exact, 2e-4 * exact * 10);
   EXPECT_NEAR(phase_at("{hg = 0.5, tol = 1e-6}", 0.3), exact, 1e-5 * exact);
   EXPECT_GT(phase_at("\"murky-mie\"", 1), phase_at("\"hazy-mie\"", 1));
+  // Forms of the grammar shared with haze airlight (haze/input/grammar.hpp): pieces, for phases
+  // and lights, and power for lights.
+  EXPECT_NEAR(phase_at("{pieces = [{from = 0, to = 1, legendre = [1, 0.9]}]}", 1), 1.9 / four_pi, 1e-14);
+  EXPECT_EQ(phase_at("{pieces = [{from = 0, to = 1, legendre = [1, 0.9]}]}", -0.5), 0);
+  const Scene s = parse("[[light]]\ndistribution = {power = [0, 0, 2]}\n");
+  EXPECT_NEAR(s.lights[0].distribution(0.5), 0.5, 1e-15);
+  EXPECT_EQ(s.lights[0].distribution_name, "power order 2");
 }
 
 TEST(Scene, DistributionFromFile) {
