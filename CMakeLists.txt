@@ -109,12 +109,13 @@ endif()
 configure_file(cli/src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/haze/version.hpp @ONLY)
 
 # ---------------------------------------------------------------------------
-# Modules (dependencies point one way: base <- airlight <- methods <- renderer <- cli;
-# base <- shadows <- renderer; images <- renderer, fit; airlight <- fit <- cli)
+# Modules (dependencies point one way: base <- airlight <- input, methods <- renderer <- cli;
+# base <- shadows <- renderer; images <- renderer, fit; airlight, input <- fit <- cli)
 # ---------------------------------------------------------------------------
 add_subdirectory(base)
 add_subdirectory(images)
 add_subdirectory(airlight)
+add_subdirectory(input)
 add_subdirectory(methods)
 add_subdirectory(shadows)
 add_subdirectory(renderer)

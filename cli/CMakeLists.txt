@@ -7,7 +7,7 @@ endif()
 add_executable(haze ${HAZE_CLI_SOURCES})
 add_executable(haze::cli ALIAS haze)
 target_include_directories(haze PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(haze PRIVATE haze::renderer haze::methods haze::airlight haze::images
+target_link_libraries(haze PRIVATE haze::renderer haze::input haze::methods haze::airlight haze::images
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(HAZE_FIT)
   target_link_libraries(haze PRIVATE haze::fit)

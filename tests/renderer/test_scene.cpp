@@ -109,6 +109,13 @@ TEST(Scene, PhaseForms) {
   EXPECT_NEAR(phase_at("{hg = 0.5}", 0.3), exact, 2e-4 * exact * 10);
   EXPECT_NEAR(phase_at("{hg = 0.5, tol = 1e-6}", 0.3), exact, 1e-5 * exact);
   EXPECT_GT(phase_at("\"murky-mie\"", 1), phase_at("\"hazy-mie\"", 1));
+  // Forms of the grammar shared with haze airlight (haze/input/grammar.hpp): pieces, for phases
+  // and lights, and power for lights.
+  EXPECT_NEAR(phase_at("{pieces = [{from = 0, to = 1, legendre = [1, 0.9]}]}", 1), 1.9 / four_pi, 1e-14);
+  EXPECT_EQ(phase_at("{pieces = [{from = 0, to = 1, legendre = [1, 0.9]}]}", -0.5), 0);
+  const Scene s = parse("[[light]]\ndistribution = {power = [0, 0, 2]}\n");
+  EXPECT_NEAR(s.lights[0].distribution(0.5), 0.5, 1e-15);
+  EXPECT_EQ(s.lights[0].distribution_name, "power order 2");
 }
 
 TEST(Scene, DistributionFromFile) {
@@ -128,9 +135,16 @@ TEST(Scene, DistributionFromFile) {
   EXPECT_NEAR(s.medium.phase(1), 1.9 / (4 * std::numbers::pi), 1e-15);
   EXPECT_EQ(error_of("[[light]]\ndistribution = {file = \"p.json\"}\n", dir),
             "s.toml:2:24: error: light[0].distribution.file: cannot read \"" + (dir / "p.json").string() +
-                "\": \"kind\" is not \"light_distribution\"; expected a file written by haze fit "
-                "(\"kind\": \"light_distribution\" with a \"legendre_b\" array)\n"
+                "\": expected a file written by haze fit with \"kind\": \"light_distribution\" got "
+                "'phase_function'\n"
                 "distribution = {file = \"p.json\"}\n"
+                "                       ^");
+  // A JSON syntax error: its line and column in the distribution file.
+  std::ofstream(dir / "bad.json") << "{\"kind\": \"light_distribution\",\n \"legendre_b\": [1, 0.5,]}";
+  EXPECT_EQ(error_of("[[light]]\ndistribution = {file = \"bad.json\"}\n", dir),
+            "s.toml:2:24: error: light[0].distribution.file: cannot read \"" + (dir / "bad.json").string() +
+                "\" at line 2, column 24: expected a JSON distribution file got a JSON syntax error\n"
+                "distribution = {file = \"bad.json\"}\n"
                 "                       ^");
   std::filesystem::remove_all(dir);
 }
@@ -224,7 +238,7 @@ TEST(SceneErrors, MediumValues) {
             "          ^\n"
             "s.toml:3:9: error: medium.phase: unknown phase function \"fog\"; expected "
             "\"isotropic\", \"rayleigh\", \"hazy-mie\", \"murky-mie\", {legendre = [...]}, "
-            "{power = [...]}, {hg = g, order = N}, {hg = g, tol = t} or {file = \"fit.json\"}\n"
+            "{power = [...]}, {hg = g, order = N}, {hg = g, tol = t}, {pieces = [...]} or {file = \"fit.json\"}\n"
             "phase = \"fog\"\n"
             "        ^");
   EXPECT_EQ(error_of("[medium]\nphase = {hg = 0.5, order = 4, tol = 1e-3}\n"),

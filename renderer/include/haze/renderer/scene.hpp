@@ -13,6 +13,7 @@
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/piecewise.hpp"
 #include "haze/base/vec3.hpp"
+#include "haze/input/limits.hpp"
 #include "haze/shadows/ray_scene.hpp"
 
 namespace haze::renderer {
@@ -27,9 +28,9 @@ inline constexpr long long max_image_pixels = 1LL << 26;
 // Triangles of all objects together (16.8 M; a sphere with the most segments, 4096, fits).
 inline constexpr std::size_t max_scene_triangles = std::size_t{1} << 24;
 // Highest polynomial order of a phase function or light distribution (coefficients − 1).
-inline constexpr int max_polynomial_order = 1024;
+inline constexpr int max_polynomial_order = input::max_order;
 // Largest scene file and distribution file (`haze fit` output) read, in bytes (64 MiB).
-inline constexpr std::uintmax_t max_scene_file_bytes = std::uintmax_t{64} << 20;
+inline constexpr std::uintmax_t max_scene_file_bytes = input::max_file_bytes;
 // Largest mesh file read, in bytes (2 GiB: an ASCII OBJ of about max_scene_triangles).
 inline constexpr std::uintmax_t max_mesh_file_bytes = std::uintmax_t{2} << 30;
 // One value per colour channel R, G, B (computed independently, as in the paper).
@@ -102,11 +103,12 @@ Scene load_scene(const std::filesystem::path& file);
 //                    | {legendre = [a0, a1, ...]}   Φ = (1/4π) Σ a_n P_n(μ)
 //                    | {power = [p0, p1, ...]}      Φ = (1/4π) Σ p_n μ^n
 //                    | {hg = g, order = N} | {hg = g, tol = 1e-4} (truncated Henyey-Greenstein)
-//                    | {file = "phase.json"} (`haze fit --phase` output, legendre_a)
+//                    | {pieces = [...]} | {file = "phase.json"} (`haze fit --phase` output)
+//              (the grammar shared with haze airlight: haze/input/grammar.hpp)
 //   background = number or [r, g, b] (radiance; default black)
 //   [[light]]  position, intensity (W/sr, number or [r, g, b]), axis,
 //              distribution = "isotropic" | "light-ball" | {spot = n} (ς^n, n even)
-//                           | {legendre = [b0, b1, ...]}
+//                           | {legendre = [b0, b1, ...]} | {power = [...]} | {pieces = [...]}
 //                           | {file = "profile.json"} (`haze fit` output: legendre_b, and
 //                             intensity.watt_per_sr as the default intensity)
 //   [[object]] shape = "plane" | "box" | "sphere" | "mesh", albedo (number or [r, g, b]),
@@ -122,22 +124,6 @@ Scene parse_scene(std::string_view text, const std::string& source_name,
 std::vector<shadows::TriangleMesh> scene_meshes(const Scene& scene);
 
 namespace detail {
-// The bytes of a regular file of at most `max_bytes`. Throws std::runtime_error with a one-line
-// reason (cannot open, not a regular file, larger than the limit).
-std::string read_file_limited(const std::filesystem::path& file, std::uintmax_t max_bytes);
-// The coefficients of a distribution file written by `haze fit` (JSON text): "legendre_a" of a
-// phase function (`phase`) or "legendre_b" of a light, at most max_polynomial_order + 1 of
-// them, and the light's "intensity": {"watt_per_sr": I} (0 for a phase). Throws
-// std::runtime_error saying what is missing or malformed (JSON errors with line and column).
-// A light file in haze fit's compact form ("form": "compact") gives "pieces" instead:
-// [{"from": c0, "to": c1, "legendre": [...]}, ...], D = Σ c_n P_n on each piece, 0 elsewhere;
-// then `legendre` is empty.
-struct FitFile {
-  std::vector<double> legendre;
-  std::vector<airlight::CosinePiece> pieces;
-  double watt_per_sr = 0;
-};
-FitFile parse_fit_file(std::string_view text, bool phase);
 // Reads a polygon-soup mesh file (CGAL's readers) and fan-triangulates it. Throws
 // std::runtime_error with a one-line reason on failure.
 shadows::TriangleMesh read_mesh_file(const std::filesystem::path& file);
