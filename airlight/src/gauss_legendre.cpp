@@ -2,7 +2,10 @@
 #include "haze/airlight/gauss_legendre.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
+#include <mutex>
 
 namespace haze::airlight {
 
@@ -43,6 +46,15 @@ void gauss_legendre_rule(int n, std::vector<double>& nodes, std::vector<double>&
     weights[i] = w;
   }
   if (n % 2 == 1) nodes[n / 2] = 0;  // exact middle node
+}
+
+const GaussLegendreRule& gauss_legendre(int n) {
+  constexpr int kMax = 256;
+  n = std::clamp(n, 1, kMax);
+  static std::array<std::once_flag, kMax + 1> once;
+  static std::array<GaussLegendreRule, kMax + 1> rules;
+  std::call_once(once[n], [n] { gauss_legendre_rule(n, rules[n].nodes, rules[n].weights); });
+  return rules[n];
 }
 
 }  // namespace haze::airlight

@@ -95,16 +95,6 @@ inline End end_at(double v) {
 }
 
 // The 12-point Gauss–Legendre rule on [-1, 1] (computed once).
-struct GaussLegendre12 {
-  std::vector<double> x, w;
-  GaussLegendre12() { gauss_legendre_rule(12, x, w); }
-};
-
-const GaussLegendre12& gauss_legendre_12() {
-  static const GaussLegendre12 rule;
-  return rule;
-}
-
 void moments_zero_extinction(const SegmentEnds& s, const End& a, std::span<cplx> out) {
   out[0] = s.dtheta;
   // e^{ikθc} by repeated multiplication; e^{iθc} = e^{iθa} e^{iΔθ/2}.
@@ -138,12 +128,12 @@ inline void sin_cos_small(double x, double& sn, double& cs) {
 // On this route Δθ = 2 atan(Δv/(1 + v_a v_b)) ≤ 2Δv/(1 + v_a²) ≤ 0.2, so every node's
 // δ/2 ≤ 0.1 (and the far tail's pieces are shorter still).
 void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
-  const auto& gl = gauss_legendre_12();
+  const GaussLegendreRule& gl = gauss_legendre(12);
   for (auto& m : out) m = 0;
   const double half = 0.5 * s.dtheta;
   const double q = 1 + s.v_a * s.v_a;
   for (int j = 0; j < 12; ++j) {
-    const double delta = half * (1 + gl.x[j]);  // θ_j - θa
+    const double delta = half * (1 + gl.nodes[j]);  // θ_j - θa
     // v(θa + δ) - v_a = q tan(δ/2) / (1 - v_a tan(δ/2)) (tangent addition) = q s/(c - v_a s)
     // with s, c the sine and cosine of δ/2; e^{iδ} = (c² - s², 2sc).
     double sn, cs;
@@ -152,7 +142,7 @@ void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
     const double f = detail::lane_exp(-(s.H * dvj));
     const cplx rot((cs - sn) * (cs + sn), 2 * (sn * cs));
     const cplx e = detail::cmul(a.e, rot);
-    cplx ek = half * gl.w[j] * f;
+    cplx ek = half * gl.weights[j] * f;
     for (auto& m : out) {
       m += ek;
       ek = detail::cmul(ek, e);

@@ -146,11 +146,6 @@ HWY_INLINE M EndSeries(D d, const End& e, V H, V kk, double tolerance, M active,
 }
 
 // The 12-point Gauss-Legendre rule on [-1, 1] (as in moments.cpp).
-struct GaussLegendre12 {
-  std::vector<double> x, w;
-  GaussLegendre12() { gauss_legendre_rule(12, x, w); }
-};
-
 // The ray's values in a vector: the same on every lane, or each lane's own (per-lane mode:
 // BatchRay::lane_h set, `ray`'s lane_* arrays those of this one vector, γ k-major with stride
 // Lanes(d); ClosedFormBatch copies them into aligned buffers).
@@ -216,7 +211,7 @@ HWY_INLINE Ends SegmentEnds(D d, const RayLanes& r, V sig, V t0, V t1) {
 // accumulated node by node into `mom`, and Σ γ_k M_k in the scalar order.
 HWY_INLINE V ShortIntervalSum(D d, const RayLanes& r, int n, const Ends& s, M short_lanes,
                               std::vector<double>& mom) {
-  static const GaussLegendre12 gl;
+  const GaussLegendreRule& gl = gauss_legendre(12);
   const std::size_t lanes = hn::Lanes(d);
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0), two = hn::Set(d, 2.0);
   const V va = s.va, H = s.H;
@@ -226,7 +221,7 @@ HWY_INLINE V ShortIntervalSum(D d, const RayLanes& r, int n, const Ends& s, M sh
   const V half = hn::Mul(hn::Set(d, 0.5), s.dtheta);
   const V q = hn::Add(one, hn::Mul(va, va));
   for (int j = 0; j < 12; ++j) {
-    const V delta = hn::Mul(half, hn::Set(d, 1 + gl.x[j]));
+    const V delta = hn::Mul(half, hn::Set(d, 1 + gl.nodes[j]));
     // tan(δ/2) and e^{iδ} = (c² - s², 2sc) from the sine and cosine of x = δ/2. On this
     // route Δθ = 2 atan(Δv/(1 + v_a v_b)) ≤ 2Δv/(1 + v_a²) ≤ 0.2, so x ≤ 0.1 and the Taylor
     // polynomials through x^11 (sine) and x^10 (cosine) are exact to < 1e-18 relative there
@@ -250,7 +245,7 @@ HWY_INLINE V ShortIntervalSum(D d, const RayLanes& r, int n, const Ends& s, M sh
     const V f = hn::Exp(d, hn::Neg(hn::Mul(H, hn::IfThenElse(short_lanes, dvj, zero))));
     const C rot{hn::Mul(hn::Sub(cs, sn), hn::Add(cs, sn)), hn::Mul(two, hn::Mul(sn, cs))};
     const C e = CMul(a.e, rot);
-    C ek{hn::Mul(hn::Mul(half, hn::Set(d, gl.w[j])), f), zero};
+    C ek{hn::Mul(hn::Mul(half, hn::Set(d, gl.weights[j])), f), zero};
     for (int k = 0; k <= n; ++k) {
       double* mk = mom.data() + 2 * lanes * k;
       hn::StoreU(hn::Add(hn::LoadU(d, mk), ek.re), d, mk);

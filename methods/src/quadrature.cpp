@@ -104,7 +104,9 @@ struct Rules {
   std::array<Rule, kMaxNodes + 1> legendre, laguerre;
   Rules() {
     for (int n = 1; n <= kMaxNodes; ++n) {
-      airlight::gauss_legendre_rule(n, legendre[n].x, legendre[n].w);
+      const airlight::GaussLegendreRule& g = airlight::gauss_legendre(n);
+      legendre[n].x = g.nodes;
+      legendre[n].w = g.weights;
       gauss_laguerre_rule(n, laguerre[n].x, laguerre[n].w);
     }
   }

@@ -38,12 +38,8 @@ double cell_integral(double u, double a, double b, const std::vector<double>& x,
 }
 
 const std::vector<double>& rule(bool nodes) {
-  static const auto r = [] {
-    std::pair<std::vector<double>, std::vector<double>> p;
-    gauss_legendre_rule(16, p.first, p.second);
-    return p;
-  }();
-  return nodes ? r.first : r.second;
+  const GaussLegendreRule& r = gauss_legendre(16);
+  return nodes ? r.nodes : r.weights;
 }
 
 class Sun2005Method final : public SegmentMethod {

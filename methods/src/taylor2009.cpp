@@ -53,12 +53,8 @@ Series legendre_series(const CosinePolynomial& f, const Series& x, int k) {
 }
 
 const std::vector<double>& gl16(bool nodes) {
-  static const auto r = [] {
-    std::pair<std::vector<double>, std::vector<double>> p;
-    gauss_legendre_rule(16, p.first, p.second);
-    return p;
-  }();
-  return nodes ? r.first : r.second;
+  const GaussLegendreRule& r = gauss_legendre(16);
+  return nodes ? r.nodes : r.weights;
 }
 
 // out[j] = ∫_{va}^{va+dv} e^{-H(v - va)} v^{p(j)} dv by 16-point Gauss–Legendre,

@@ -9,4 +9,13 @@ namespace haze::airlight {
 // n ≥ 1; Newton iteration from Tricomi's initial guess, error ~1 ulp; O(n²) work.
 void gauss_legendre_rule(int n, std::vector<double>& nodes, std::vector<double>& weights);
 
+// A rule kept for the process.
+struct GaussLegendreRule {
+  std::vector<double> nodes, weights;
+};
+
+// The n-point rule of gauss_legendre_rule, computed on the first request for that n and kept
+// (thread-safe; 1 ≤ n ≤ 256, clamped).
+const GaussLegendreRule& gauss_legendre(int n);
+
 }  // namespace haze::airlight
