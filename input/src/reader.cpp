@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <regex>
 #include <sstream>
 
 #include "haze/input/limits.hpp"
@@ -12,8 +11,28 @@ namespace haze::input {
 std::string Reader::spell(std::string_view toml_text) const {
   std::string s(toml_text);
   if (m_syntax == Syntax::toml) return s;
-  static const std::regex key_equals("([A-Za-z_]+) = ");
-  return std::regex_replace(s, key_equals, "\"$1\": ");
+  // Every `name = ` (a maximal run of ASCII letters and underscores) becomes `"name": `.
+  auto word = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+  std::string out;
+  out.reserve(s.size() + 16);
+  for (std::size_t i = 0; i < s.size();) {
+    if (!word(s[i])) {
+      out += s[i++];
+      continue;
+    }
+    std::size_t j = i;
+    while (j < s.size() && word(s[j])) ++j;
+    if (s.compare(j, 3, " = ") == 0) {
+      out += '"';
+      out.append(s, i, j - i);
+      out += "\": ";
+      i = j + 3;
+    } else {
+      out.append(s, i, j - i);
+      i = j;
+    }
+  }
+  return out;
 }
 
 std::string Reader::format(double v) {
