@@ -121,9 +121,8 @@ std::string with_tolerance(std::string_view method, double tol) {
 }
 
 std::unique_ptr<airlight::PiecewiseMethod> make_piecewise_method(std::string_view name) {
-  make_method(name);  // validates the name before the factory is stored
-  return std::make_unique<airlight::PiecewiseMethod>(
-      [n = std::string(name)] { return make_method(n); });
+  // The constructor calls the factory once, so an unknown name throws here.
+  return std::make_unique<airlight::PiecewiseMethod>([n = std::string(name)] { return make_method(n); });
 }
 
 }  // namespace haze::methods
