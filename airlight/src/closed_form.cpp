@@ -134,32 +134,32 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
       m_gamma_im[k] = m_gamma[k].imag();
     }
   } else {
-    // The longer factor (usually the light's) over -ni..ni in split real and imaginary parts,
-    // so the inner loop is a plain sweep over k; the outer loop runs over the shorter factor.
+    // The longer factor (usually the light's) two-sided and zero-padded, the shorter one
+    // two-sided, both split into real and imaginary parts; convolve_trig runs the outputs k
+    // across SIMD lanes and the sum over the shorter factor in registers.
     const bool light_inner = nd >= np;
     const auto& inner = light_inner ? m_light_trig : m_phase_trig;
     const auto& outer = light_inner ? m_phase_trig : m_light_trig;
     const int ni = light_inner ? nd : np, no = light_inner ? np : nd;
-    m_delta_re.resize(2 * ni + 1);
-    m_delta_im.resize(2 * ni + 1);
+    const std::size_t width = 2 * static_cast<std::size_t>(ni) + 1 + 2 * kConvolvePad;
+    m_delta_re.assign(width, 0.0);
+    m_delta_im.assign(width, 0.0);
     for (int j = 0; j <= ni; ++j) {
-      m_delta_re[ni + j] = m_delta_re[ni - j] = inner[j].real();
-      m_delta_im[ni + j] = inner[j].imag();
-      m_delta_im[ni - j] = -inner[j].imag();
+      m_delta_re[kConvolvePad + ni + j] = m_delta_re[kConvolvePad + ni - j] = inner[j].real();
+      m_delta_im[kConvolvePad + ni + j] = inner[j].imag();
+      m_delta_im[kConvolvePad + ni - j] = -inner[j].imag();
     }
-    for (int i = -no; i <= no; ++i) {
-      const cplx p = i >= 0 ? outer[i] : std::conj(outer[-i]);
-      const double pr = p.real(), pi = p.imag();
-      const int k0 = std::max(0, i - ni), k1 = std::min(n, i + ni);  // |k - i| ≤ ni, 0 ≤ k ≤ N
-      double* __restrict gr = m_gamma_re.data();
-      double* __restrict gi = m_gamma_im.data();
-      const double* __restrict dr = m_delta_re.data() + ni - i;  // dr[k] = Re inner_{k-i}
-      const double* __restrict di = m_delta_im.data() + ni - i;
-      for (int k = k0; k <= k1; ++k) {
-        gr[k] += pr * dr[k] - pi * di[k];
-        gi[k] += pr * di[k] + pi * dr[k];
-      }
+    m_outer_re.resize(2 * static_cast<std::size_t>(no) + 1);
+    m_outer_im.resize(2 * static_cast<std::size_t>(no) + 1);
+    for (int i = 0; i <= no; ++i) {
+      m_outer_re[no + i] = m_outer_re[no - i] = outer[i].real();
+      m_outer_im[no + i] = outer[i].imag();
+      m_outer_im[no - i] = -outer[i].imag();
     }
+    m_gamma_re.resize(n + 1 + kConvolvePad);
+    m_gamma_im.resize(n + 1 + kConvolvePad);
+    convolve_trig(m_outer_re.data(), m_outer_im.data(), no, m_delta_re.data(), m_delta_im.data(), ni, n,
+                  m_gamma_re.data(), m_gamma_im.data());
     m_gamma.resize(n + 1);
     for (int k = 0; k <= n; ++k) m_gamma[k] = cplx(m_gamma_re[k], m_gamma_im[k]);
   }

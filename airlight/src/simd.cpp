@@ -8,6 +8,7 @@
 #include "haze/airlight/simd.hpp"
 #include "simd_detail.hpp"
 
+#include <algorithm>
 #include <vector>
 
 HWY_BEFORE_NAMESPACE();
@@ -123,6 +124,35 @@ void BlockPolynomials2(const double* HWY_RESTRICT wr, const double* HWY_RESTRICT
   }
 }
 
+// convolve_trig (simd_detail.hpp): γ_k = Σ_i p_i δ_{k-i} for k = 0..n, the outputs in SIMD lanes
+// (L consecutive k per vector) and the sum over i in four accumulators per block (the products
+// pr·dr, pi·di, pr·di, pi·dr: four independent chains of fused multiply-adds), so nothing is
+// stored until a block is done. δ is read from a zero-padded array, so each load of L
+// consecutive δ_{k-i} needs no bounds test and terms with |k - i| > ni add zero.
+void ConvolveTrig(const double* HWY_RESTRICT pr, const double* HWY_RESTRICT pim, int no,
+                  const double* HWY_RESTRICT dr, const double* HWY_RESTRICT dim, int ni, int n,
+                  double* HWY_RESTRICT gr, double* HWY_RESTRICT gi) {
+  const hn::ScalableTag<double> d;
+  const int L = static_cast<int>(hn::Lanes(d));
+  // δ_j at dr[kConvolvePad + ni + j], zero for |j| > ni within the padding.
+  const double* d0r = dr + kConvolvePad + ni;
+  const double* d0i = dim + kConvolvePad + ni;
+  for (int k0 = 0; k0 <= n; k0 += L) {
+    const int i_lo = std::max(-no, k0 - ni), i_hi = std::min(no, k0 + L - 1 + ni);
+    auto a = hn::Zero(d), b = hn::Zero(d), c = hn::Zero(d), e = hn::Zero(d);
+    for (int i = i_lo; i <= i_hi; ++i) {
+      const auto p_r = hn::Set(d, pr[i + no]), p_i = hn::Set(d, pim[i + no]);
+      const auto x_r = hn::LoadU(d, d0r + k0 - i), x_i = hn::LoadU(d, d0i + k0 - i);
+      a = hn::MulAdd(p_r, x_r, a);
+      b = hn::MulAdd(p_i, x_i, b);
+      c = hn::MulAdd(p_r, x_i, c);
+      e = hn::MulAdd(p_i, x_r, e);
+    }
+    hn::StoreU(hn::Sub(a, b), d, gr + k0);
+    hn::StoreU(hn::Add(c, e), d, gi + k0);
+  }
+}
+
 // legendre_fourier (simd.hpp): Clenshaw's recurrence for the Legendre series on cosine-series
 // coefficient vectors, B_k = c_k + α_k (r cos φ) B_{k+1} + β_k B_{k+2}, where (r cos φ)·B has
 // coefficients (r/2)(b_{j-1} + b_{j+1}), b_{-1} = b_1. Layout lane-major: coefficient j is lane
@@ -199,6 +229,7 @@ namespace haze::airlight {
 HWY_EXPORT(LegendreSeriesBatch);
 HWY_EXPORT(BlockPolynomials2);
 HWY_EXPORT(LegendreFourier);
+HWY_EXPORT(ConvolveTrig);
 
 namespace {
 // The recurrence factors α_k = (2k+1)/(k+1), β_k = -(k+1)/(k+2), tabulated once up to
@@ -247,6 +278,11 @@ void legendre_fourier(const double* c, int order, double r, double* out, double*
   with_recurrence_factors(order, [&](const double* alpha, const double* beta) {
     HWY_DYNAMIC_DISPATCH(LegendreFourier)(c, order, r, out, scratch, alpha, beta);
   });
+}
+
+void convolve_trig(const double* pr, const double* pi, int no, const double* dr, const double* di, int ni, int n,
+                   double* gr, double* gi) {
+  HWY_DYNAMIC_DISPATCH(ConvolveTrig)(pr, pi, no, dr, di, ni, n, gr, gi);
 }
 
 const char* simd_target_name() {

@@ -22,4 +22,15 @@ void block_polynomials_2(const double* wr, const double* wi, std::size_t B, std:
 std::size_t legendre_fourier_scratch(int order);
 void legendre_fourier(const double* c, int order, double r, double* out, double* scratch);
 
+// Product of two trigonometric polynomials given by their two-sided coefficients:
+//   γ_k = Σ_{i=-no}^{no} p_i δ_{k-i},  k = 0..n  (n ≤ no + ni),
+// p_i = pr[i + no] + i·pi[i + no]; δ_j = dr[kConvolvePad + ni + j] + i·di[kConvolvePad + ni + j]
+// for |j| ≤ ni, with kConvolvePad zeros on either side (the arrays hold 2 ni + 1 + 2 kConvolvePad
+// doubles). Writes gr[k], gi[k] in whole SIMD vectors: both hold n + 1 + kConvolvePad doubles.
+// The outputs run across lanes, the sum over i in registers (fused multiply-adds where the
+// target has them).
+inline constexpr int kConvolvePad = 16;
+void convolve_trig(const double* pr, const double* pi, int no, const double* dr, const double* di, int ni, int n,
+                   double* gr, double* gi);
+
 }  // namespace haze::airlight

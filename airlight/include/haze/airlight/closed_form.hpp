@@ -55,7 +55,8 @@ class ClosedFormMethod final : public SegmentMethod {
   std::vector<double> m_samples;  // trig_coefficients' scratch
   MomentWorkspace m_workspace;
   std::vector<double> m_gamma_re, m_gamma_im;  // γ_k split for the batched kernels
-  std::vector<double> m_delta_re, m_delta_im;  // D's coefficients over k = -N_D..N_D
+  std::vector<double> m_delta_re, m_delta_im;  // the longer factor over k = -n..n, zero-padded
+  std::vector<double> m_outer_re, m_outer_im;  // the shorter factor over k = -n..n
   BatchRay m_batch_ray;
   BatchScratch m_batch_scratch;
   std::vector<unsigned char> m_lane_scalar;
