@@ -137,7 +137,12 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
     // The longer factor (usually the light's) two-sided and zero-padded, the shorter one
     // two-sided, both split into real and imaginary parts; convolve_trig runs the outputs k
     // across SIMD lanes and the sum over the shorter factor in registers.
-    const bool light_inner = nd >= np;
+    // Cost per output vector: the shorter of the two index ranges times 4 products, 2 for the
+    // phase as the outer factor (its coefficients are alternately real and imaginary).
+    const double lanes = static_cast<double>(batch_lanes());
+    const double phase_outer = 2.0 * std::min(2.0 * np + 1, 2.0 * nd + lanes);
+    const double light_outer = 4.0 * std::min(2.0 * nd + 1, 2.0 * np + lanes);
+    const bool light_inner = phase_outer <= light_outer;
     const auto& inner = light_inner ? m_light_trig : m_phase_trig;
     const auto& outer = light_inner ? m_phase_trig : m_light_trig;
     const int ni = light_inner ? nd : np, no = light_inner ? np : nd;
@@ -158,7 +163,7 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
     }
     m_gamma_re.resize(n + 1 + kConvolvePad);
     m_gamma_im.resize(n + 1 + kConvolvePad);
-    convolve_trig(m_outer_re.data(), m_outer_im.data(), no, m_delta_re.data(), m_delta_im.data(), ni, n,
+    convolve_trig(m_outer_re.data(), m_outer_im.data(), no, light_inner, m_delta_re.data(), m_delta_im.data(), ni, n,
                   m_gamma_re.data(), m_gamma_im.data());
     m_gamma.resize(n + 1);
     for (int k = 0; k <= n; ++k) m_gamma[k] = cplx(m_gamma_re[k], m_gamma_im[k]);

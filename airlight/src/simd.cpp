@@ -129,7 +129,7 @@ void BlockPolynomials2(const double* HWY_RESTRICT wr, const double* HWY_RESTRICT
 // pr·dr, pi·di, pr·di, pi·dr: four independent chains of fused multiply-adds), so nothing is
 // stored until a block is done. δ is read from a zero-padded array, so each load of L
 // consecutive δ_{k-i} needs no bounds test and terms with |k - i| > ni add zero.
-void ConvolveTrig(const double* HWY_RESTRICT pr, const double* HWY_RESTRICT pim, int no,
+void ConvolveTrig(const double* HWY_RESTRICT pr, const double* HWY_RESTRICT pim, int no, bool alternating,
                   const double* HWY_RESTRICT dr, const double* HWY_RESTRICT dim, int ni, int n,
                   double* HWY_RESTRICT gr, double* HWY_RESTRICT gi) {
   const hn::ScalableTag<double> d;
@@ -140,13 +140,29 @@ void ConvolveTrig(const double* HWY_RESTRICT pr, const double* HWY_RESTRICT pim,
   for (int k0 = 0; k0 <= n; k0 += L) {
     const int i_lo = std::max(-no, k0 - ni), i_hi = std::min(no, k0 + L - 1 + ni);
     auto a = hn::Zero(d), b = hn::Zero(d), c = hn::Zero(d), e = hn::Zero(d);
-    for (int i = i_lo; i <= i_hi; ++i) {
-      const auto p_r = hn::Set(d, pr[i + no]), p_i = hn::Set(d, pim[i + no]);
-      const auto x_r = hn::LoadU(d, d0r + k0 - i), x_i = hn::LoadU(d, d0i + k0 - i);
-      a = hn::MulAdd(p_r, x_r, a);
-      b = hn::MulAdd(p_i, x_i, b);
-      c = hn::MulAdd(p_r, x_i, c);
-      e = hn::MulAdd(p_i, x_r, e);
+    if (alternating) {
+      // p_i real for even i and imaginary for odd i: the other two products are exact zeros.
+      for (int i = i_lo; i <= i_hi; ++i) {
+        const auto x_r = hn::LoadU(d, d0r + k0 - i), x_i = hn::LoadU(d, d0i + k0 - i);
+        if ((i & 1) == 0) {
+          const auto p_r = hn::Set(d, pr[i + no]);
+          a = hn::MulAdd(p_r, x_r, a);
+          c = hn::MulAdd(p_r, x_i, c);
+        } else {
+          const auto p_i = hn::Set(d, pim[i + no]);
+          b = hn::MulAdd(p_i, x_i, b);
+          e = hn::MulAdd(p_i, x_r, e);
+        }
+      }
+    } else {
+      for (int i = i_lo; i <= i_hi; ++i) {
+        const auto p_r = hn::Set(d, pr[i + no]), p_i = hn::Set(d, pim[i + no]);
+        const auto x_r = hn::LoadU(d, d0r + k0 - i), x_i = hn::LoadU(d, d0i + k0 - i);
+        a = hn::MulAdd(p_r, x_r, a);
+        b = hn::MulAdd(p_i, x_i, b);
+        c = hn::MulAdd(p_r, x_i, c);
+        e = hn::MulAdd(p_i, x_r, e);
+      }
     }
     hn::StoreU(hn::Sub(a, b), d, gr + k0);
     hn::StoreU(hn::Add(c, e), d, gi + k0);
@@ -280,9 +296,9 @@ void legendre_fourier(const double* c, int order, double r, double* out, double*
   });
 }
 
-void convolve_trig(const double* pr, const double* pi, int no, const double* dr, const double* di, int ni, int n,
-                   double* gr, double* gi) {
-  HWY_DYNAMIC_DISPATCH(ConvolveTrig)(pr, pi, no, dr, di, ni, n, gr, gi);
+void convolve_trig(const double* pr, const double* pi, int no, bool alternating, const double* dr, const double* di,
+                   int ni, int n, double* gr, double* gi) {
+  HWY_DYNAMIC_DISPATCH(ConvolveTrig)(pr, pi, no, alternating, dr, di, ni, n, gr, gi);
 }
 
 const char* simd_target_name() {

@@ -28,9 +28,10 @@ void legendre_fourier(const double* c, int order, double r, double* out, double*
 // for |j| ≤ ni, with kConvolvePad zeros on either side (the arrays hold 2 ni + 1 + 2 kConvolvePad
 // doubles). Writes gr[k], gi[k] in whole SIMD vectors: both hold n + 1 + kConvolvePad doubles.
 // The outputs run across lanes, the sum over i in registers (fused multiply-adds where the
-// target has them).
+// target has them). `alternating`: p_i is real for even i and imaginary for odd i (the phase
+// function's Φ(-sin θ) = Σ i^k g_k e^{ikθ}, g_k real), so half the products are skipped.
 inline constexpr int kConvolvePad = 16;
-void convolve_trig(const double* pr, const double* pi, int no, const double* dr, const double* di, int ni, int n,
-                   double* gr, double* gi);
+void convolve_trig(const double* pr, const double* pi, int no, bool alternating, const double* dr, const double* di,
+                   int ni, int n, double* gr, double* gi);
 
 }  // namespace haze::airlight
