@@ -22,6 +22,20 @@ double LaneLog(double x) { return hn::GetLane(hn::Log(D1(), hn::Set(D1(), x))); 
 double LaneAtan(double x) { return hn::GetLane(hn::Atan(D1(), hn::Set(D1(), x))); }
 double LaneSin(double x) { return hn::GetLane(hn::Sin(D1(), hn::Set(D1(), x))); }
 double LaneCos(double x) { return hn::GetLane(hn::Cos(D1(), hn::Set(D1(), x))); }
+// exp of `count` values in whole vectors (lane-wise, so each value gets LaneExp's bits), the
+// last partial vector padded with zeros.
+void LaneExpN(const double* HWY_RESTRICT x, double* HWY_RESTRICT out, size_t count) {
+  const hn::ScalableTag<double> d;
+  const size_t L = hn::Lanes(d);
+  size_t i = 0;
+  for (; i + L <= count; i += L) hn::StoreU(hn::Exp(d, hn::LoadU(d, x + i)), d, out + i);
+  if (i < count) {
+    HWY_ALIGN double tail[HWY_MAX_BYTES / sizeof(double)] = {};
+    for (size_t j = i; j < count; ++j) tail[j - i] = x[j];
+    hn::Store(hn::Exp(d, hn::Load(d, tail)), d, tail);
+    for (size_t j = i; j < count; ++j) out[j] = tail[j - i];
+  }
+}
 
 }  // namespace haze::airlight::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -34,6 +48,7 @@ HWY_EXPORT(LaneLog);
 HWY_EXPORT(LaneAtan);
 HWY_EXPORT(LaneSin);
 HWY_EXPORT(LaneCos);
+HWY_EXPORT(LaneExpN);
 
 namespace detail {
 double lane_exp(double x) { return HWY_DYNAMIC_DISPATCH(LaneExp)(x); }
@@ -41,6 +56,7 @@ double lane_log(double x) { return HWY_DYNAMIC_DISPATCH(LaneLog)(x); }
 double lane_atan(double x) { return HWY_DYNAMIC_DISPATCH(LaneAtan)(x); }
 double lane_sin(double x) { return HWY_DYNAMIC_DISPATCH(LaneSin)(x); }
 double lane_cos(double x) { return HWY_DYNAMIC_DISPATCH(LaneCos)(x); }
+void lane_exp_n(const double* x, double* out, std::size_t count) { HWY_DYNAMIC_DISPATCH(LaneExpN)(x, out, count); }
 }  // namespace detail
 
 }  // namespace haze::airlight

@@ -19,6 +19,8 @@ double lane_log(double x);
 double lane_atan(double x);
 double lane_sin(double x);
 double lane_cos(double x);
+// out[i] = lane_exp(x[i]) for i < count, in one dispatched call (whole vectors).
+void lane_exp_n(const double* x, double* out, std::size_t count);
 // Taylor grid of S_1 = e^z E_1 used for 1 ≤ |z| ≤ 5.8 (see e1_scaled_taylor in expint.cpp):
 // node (i, j) is z0 = (i·step, (j - (ny-1)/2)·step), stored row-major as value[i·ny + j].
 inline constexpr double e1_taylor_step = 0.25;

@@ -132,17 +132,21 @@ void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
   for (auto& m : out) m = 0;
   const double half = 0.5 * s.dtheta;
   const double q = 1 + s.v_a * s.v_a;
+  double dv[12], f[12];
+  cplx rot[12];
   for (int j = 0; j < 12; ++j) {
     const double delta = half * (1 + gl.nodes[j]);  // θ_j - θa
     // v(θa + δ) - v_a = q tan(δ/2) / (1 - v_a tan(δ/2)) (tangent addition) = q s/(c - v_a s)
     // with s, c the sine and cosine of δ/2; e^{iδ} = (c² - s², 2sc).
     double sn, cs;
     sin_cos_small(0.5 * delta, sn, cs);
-    const double dvj = q * sn / (cs - s.v_a * sn);
-    const double f = detail::lane_exp(-(s.H * dvj));
-    const cplx rot((cs - sn) * (cs + sn), 2 * (sn * cs));
-    const cplx e = detail::cmul(a.e, rot);
-    cplx ek = half * gl.weights[j] * f;
+    dv[j] = -(s.H * (q * sn / (cs - s.v_a * sn)));
+    rot[j] = cplx((cs - sn) * (cs + sn), 2 * (sn * cs));
+  }
+  detail::lane_exp_n(dv, f, 12);  // the twelve e^{-H (v_j - v_a)} in one call
+  for (int j = 0; j < 12; ++j) {
+    const cplx e = detail::cmul(a.e, rot[j]);
+    cplx ek = half * gl.weights[j] * f[j];
     for (auto& m : out) {
       m += ek;
       ek = detail::cmul(ek, e);
