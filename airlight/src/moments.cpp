@@ -144,13 +144,28 @@ void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
     rot[j] = cplx((cs - sn) * (cs + sn), 2 * (sn * cs));
   }
   detail::lane_exp_n(dv, f, 12);  // the twelve e^{-H (v_j - v_a)} in one call
+  // M_k = Σ_j w_j f_j e^{ikθ_j}, the powers by running products per node. The loop over k is
+  // outside so that the twelve nodes' products are independent chains (the order of every
+  // operation, and so every bit, is that of a loop over nodes outside: each M_k still adds
+  // the nodes in order j = 0..11, as the kernels' ShortIntervalSum does).
+  double er[12], ei[12], pr[12], pi[12];
   for (int j = 0; j < 12; ++j) {
     const cplx e = detail::cmul(a.e, rot[j]);
-    cplx ek = half * gl.weights[j] * f[j];
-    for (auto& m : out) {
-      m += ek;
-      ek = detail::cmul(ek, e);
+    er[j] = e.real();
+    ei[j] = e.imag();
+    pr[j] = half * gl.weights[j] * f[j];
+    pi[j] = 0;
+  }
+  for (auto& m : out) {
+    double mr = 0, mi = 0;
+    for (int j = 0; j < 12; ++j) {
+      mr += pr[j];
+      mi += pi[j];
+      const double tr = pr[j] * er[j] - pi[j] * ei[j];
+      pi[j] = pr[j] * ei[j] + pi[j] * er[j];
+      pr[j] = tr;
     }
+    m = cplx(mr, mi);
   }
 }
 
