@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "expint_detail.hpp"
@@ -106,6 +107,48 @@ void trig_coefficients(const CosinePolynomial& f, double alpha, double beta, std
   }
 }
 
+ClosedFormMethod::ClosedFormMethod(double tol) : m_tol(tol > 0 ? std::clamp(tol, 1e-14, 0.1) : 0.0) {}
+
+std::string ClosedFormMethod::name() const {
+  if (m_tol == 0) return "closed-form";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "closed-form:%.3g", m_tol);
+  return buf;
+}
+
+// The shortcuts of a requested mixed error TOL (closed_form.hpp). With X = max_k |γ_k|:
+// |γ_k| = |(1/2π) ∫ Φ D e^{-ikθ} dθ| ≤ max|Φ D| on the circle ≤ max|Φ|·max|D|, so
+// X·M_0·e^{-σt(t0+d0)}/h ≤ B of conventions §3 (B's integral over the segment is the
+// prefactor times M_0 = ∫ e^{-H(v - v_a)} dθ), and |M_k| ≤ M_0 for every k.
+//  1. Dropping γ_k for k > K changes A by at most 2 Σ_{k>K} |γ_k| M_0 times the prefactor;
+//     with that sum ≤ TOL·1e-3·X/4 the mixed error it adds is ≤ TOL/2.
+//  2. The far-tail route (moments.cpp: H < 1, H v_a > 100, pieces of H Δv = 2 from v_a)
+//     stopped at c optical depths leaves out, of each M_k (k ≥ 1), at most
+//     ∫_{c/H}^∞ e^{-Hx} 2dx/(1 + v_a²) = 2e^{-c}/(H(1 + v_a²)), while M_0 ≥ the first
+//     piece's (1 - e^{-2})/H · 2/(1 + (v_a + 2/H)²) ≥ 2/(1.2 H (1 + v_a²)) (there 2/H ≤
+//     v_a/50); so the sum changes by at most 2 Σ_{k≥1}|γ_k| · 1.2 e^{-c} M_0, a mixed error
+//     ≤ 2.4e3 e^{-c} S with S = Σ_{k≥1}|γ_k|/X, and c = ln(4.8e3 S/TOL) keeps it ≤ TOL/2.
+void ClosedFormMethod::apply_tolerance() {
+  m_workspace.far_tail_depth = 46;
+  if (m_tol == 0 || m_gamma.size() <= 1) return;
+  // |Re γ| + |Im γ| ≥ |γ| stands for |γ| in the sums (no square root per term: it only
+  // makes the tail and S larger, the bounds safer).
+  auto mag = [](const cplx& g) { return std::abs(g.real()) + std::abs(g.imag()); };
+  double x2 = 0;
+  for (const cplx& g : m_gamma) x2 = std::max(x2, std::norm(g));
+  if (!(x2 > 0)) return;
+  const double x = std::sqrt(x2);
+  const double budget = 0.25 * m_tol * 1e-3 * x;
+  std::size_t keep = m_gamma.size();
+  double tail = 0;
+  while (keep > 1 && tail + mag(m_gamma[keep - 1]) <= budget) tail += mag(m_gamma[--keep]);
+  m_gamma.resize(keep);
+  double s = 0;
+  for (std::size_t k = 1; k < keep; ++k) s += mag(m_gamma[k]);
+  s /= x;
+  m_workspace.far_tail_depth = std::min(46.0, std::log(4.8e3 * std::max(s, 1.0) / m_tol));
+}
+
 void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePolynomial& phase,
                                const CosinePolynomial& distribution) {
   m_geometry = geometry;
@@ -168,6 +211,7 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
     m_gamma.resize(n + 1);
     for (int k = 0; k <= n; ++k) m_gamma[k] = cplx(m_gamma_re[k], m_gamma_im[k]);
   }
+  apply_tolerance();
   m_workspace.forget_gamma();  // the per-H adjoint solutions belong to the old γ
   m_moments.resize(m_gamma.size());
   m_batch_ray = {geometry.h, geometry.x_h, geometry.x_h_lo, std::log(geometry.h), total_order(),

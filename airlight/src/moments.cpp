@@ -43,6 +43,8 @@
 //                   short as above (Δv = 2/H ≤ 0.02 v_a; N Δθ ≤ 4N/(H v_a²) ≤ 4e-4 N H), and
 //                   the 12-point rule on each is summed with the weight e^{-2p} of piece p.
 //                   Beyond 46/H the integrand is below e^{-46} = 1e-20 of its start.
+//                   (MomentWorkspace::far_tail_depth: a requested tolerance stops earlier,
+//                   with the bound derived in closed_form.cpp.)
 #include "haze/airlight/moments.hpp"
 
 #include "expint_detail.hpp"
@@ -171,10 +173,10 @@ void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
 
 // The far-tail route (see the top of the file): M_1..M_N into out[1..N] (out[0] is left to the
 // closed form). False, with out untouched, where the pieces would not be short.
-bool moments_far_tail(const SegmentEnds& s, std::span<cplx> out, std::vector<cplx>& scratch) {
+bool moments_far_tail(const SegmentEnds& s, double depth, std::span<cplx> out, std::vector<cplx>& scratch) {
   const std::size_t n = out.size() - 1;
   const double step = 2 / s.H;
-  const double v_end = s.v_a + std::min(s.dv, 46 / s.H);
+  const double v_end = s.v_a + std::min(s.dv, depth / s.H);
   // The first piece is the widest in θ (θ' = 2/(1 + v²) falls with v).
   const double dtheta0 = 2 * std::atan2(std::min(step, s.dv), 1 + s.v_a * (s.v_a + step));
   if (!(0.5 * (static_cast<double>(n) * dtheta0 + 2) <= 2 && step <= 0.1 * std::sqrt(1 + s.v_a * s.v_a)))
@@ -228,7 +230,7 @@ static_assert(detail::kOlverLevels == sizeof(OlverAdjoint::K) / sizeof(OlverAdjo
 MomentWorkspace::MomentWorkspace() = default;
 MomentWorkspace::~MomentWorkspace() = default;
 MomentWorkspace::MomentWorkspace(const MomentWorkspace& o)
-    : c(o.c), d(o.d), piece(o.piece), sums(o.sums),
+    : c(o.c), d(o.d), piece(o.piece), sums(o.sums), far_tail_depth(o.far_tail_depth),
       cache(o.cache ? std::make_unique<MomentCache>(*o.cache) : nullptr) {}
 MomentWorkspace& MomentWorkspace::operator=(const MomentWorkspace& o) {
   if (this != &o) *this = MomentWorkspace(o);
@@ -631,7 +633,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     return MomentRoute::forward;
   }
 
-  if (s.H < 1 && s.H * s.v_a > kForwardLossLimit && moments_far_tail(s, out, ws.piece))
+  if (s.H < 1 && s.H * s.v_a > kForwardLossLimit && moments_far_tail(s, ws.far_tail_depth, out, ws.piece))
     return MomentRoute::short_interval;
 
   if (entry) {

@@ -115,7 +115,10 @@ int run(Options o) {
       return haze::cli::exit_usage;
     }
     try {
-      o.method = haze::methods::with_tolerance(o.method, o.tolerance);
+      // The renderer's closed form is the batched one at full precision (it meets any
+      // tolerance the option accepts); a closed-form:TOL would lose the batching.
+      const std::string named = haze::methods::with_tolerance(o.method, o.tolerance);
+      if (o.method != "closed-form") o.method = named;
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "haze render: error: --tolerance: %s\n", e.what());
       return haze::cli::exit_usage;

@@ -155,8 +155,10 @@ std::vector<std::string> expand(const std::string& m) {
     return sweep({16, 32, 64, 128, 256, 512, 1024, 2048, 4096});
   if (m == "sun2005") return sweep({32, 64, 128, 256, 512, 1024, 2048});  // table size per axis
   if (m == "taylor") return sweep({2, 4, 6, 8});                          // Taylor terms
-  if (m == "graded" || m == "gk")  // requested tolerances
+  if (m == "graded" || m == "gk" || m == "auto")  // requested tolerances
     return {m + ":1e-3", m + ":1e-6", m + ":1e-9", m + ":1e-12"};
+  // Full precision, then the requested tolerances.
+  if (m == "closed-form") return {m, m + ":1e-3", m + ":1e-6", m + ":1e-9", m + ":1e-12"};
   return {m};
 }
 

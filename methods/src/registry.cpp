@@ -20,7 +20,7 @@ namespace haze::methods {
 namespace {
 
 constexpr std::string_view kNames =
-    "closed-form, paper, gauss:N, raymarch:N, raymarch-angle:N, mc:N, mc-equiangular:N, "
+    "closed-form, closed-form:TOL, paper, gauss:N, raymarch:N, raymarch-angle:N, mc:N, mc-equiangular:N, "
     "mc-distance:N, mc-mis:N, sun2005, sun2005:N, taylor:K, graded:TOL, graded-m:M[/M/M], gk:TOL";
 
 [[noreturn]] void bad_parameter(std::string_view name, std::string_view what, std::string_view got) {
@@ -74,6 +74,8 @@ std::unique_ptr<airlight::SegmentMethod> make_method(std::string_view name) {
     // Sun et al. 2005 with an N × N table of F(u, v); Pegoraro et al. 2009 with K Taylor terms.
     if (family == "sun2005") return make_sun2005_method(count_after(name, param, 2, 4096));
     if (family == "taylor") return make_taylor2009_method(count_after(name, param, 1, 8));
+    if (family == "closed-form")
+      return std::make_unique<airlight::ClosedFormMethod>(number_after(name, param, 1e-14, 0.1, "tolerance"));
     if (family == "graded") return make_quadrature_method(QuadratureKind::graded, number_after(name, param, 1e-14, 0.1, "tolerance"));
     if (family == "graded-m") {
       // One multiplier for every panel kind, or near/middle/far.
@@ -104,14 +106,13 @@ std::string with_tolerance(std::string_view method, double tol) {
     throw std::invalid_argument(buf);
   }
   const std::string name(method);
-  if (method == "closed-form") return name;
-  if (method == "graded" || method == "gk") {
+  if (method == "closed-form" || method == "graded" || method == "gk") {
     char buf[48];
     std::snprintf(buf, sizeof buf, "%s:%.17g", name.c_str(), tol);
     return buf;
   }
   const std::string_view family = method.substr(0, method.find(':'));
-  if (family == "graded" || family == "gk" || family == "graded-m")
+  if (family == "closed-form" || family == "graded" || family == "gk" || family == "graded-m")
     throw std::invalid_argument("method '" + name + "' names its tolerance already; give '" + std::string(family) +
                                 "' with a tolerance, or the method alone");
   make_method(method);  // an unknown name gets the list of names

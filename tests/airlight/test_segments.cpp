@@ -305,16 +305,17 @@ TEST(Segments, PaperMethodRunsWithoutGate) {
 }
 
 // Every row of both tables (and of the σt = 0 table) within the requested tolerance, for the
-// graded rule (a-priori node counts) and adaptive Gauss–Kronrod (error estimate), at the four
-// tolerances the study sweeps.
-TEST(Segments, QuadraturesMeetTheirToleranceOnEveryRow) {
+// closed form with its shortcuts (a-priori bounds), the graded rule (a-priori node counts),
+// adaptive Gauss–Kronrod (error estimate) and auto (the cheaper of closed form and graded per
+// segment), at the four tolerances the study sweeps.
+TEST(Segments, EveryToleranceIsMetOnEveryRow) {
   std::vector<Segment> table = load("segments.jsonl");
   for (const char* name : {"segments_high_order.jsonl", "segments_sigma_t_zero.jsonl"}) {
     const auto more = load(name);
     table.insert(table.end(), more.begin(), more.end());
   }
   ASSERT_GE(table.size(), 1300u);
-  for (const char* family : {"graded", "gk"})
+  for (const char* family : {"closed-form", "graded", "gk"})
     for (const char* tol : {"1e-3", "1e-6", "1e-9", "1e-12"}) {
       const std::string name = std::string(family) + ":" + tol;
       const double gate = std::stod(tol);
@@ -346,6 +347,59 @@ TEST(Segments, QuadratureNamesAndParameters) {
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "method 'gk:1': the tolerance after ':' must be a number in [1e-14, 0.1], got '1'");
   }
+}
+
+}  // namespace
+
+namespace {
+
+// closed-form:TOL drops the trigonometric terms its bound allows: with a Henyey–Greenstein
+// phase of order 60 (coefficients falling like g^n) and a smooth light, fewer terms at a
+// looser tolerance, none dropped at full precision, and the value within the tolerance of the
+// full-precision one (mixed error against the bound B of conventions §3) on rays that take
+// every route: short, forward, Olver and the far tail.
+TEST(Segments, ClosedFormToleranceDropsTermsWithinItsBound) {
+  namespace al = haze::airlight;
+  const al::CosinePolynomial phase = al::phase::henyey_greenstein(0.6, 60);
+  const std::vector<double> light_c{1.0, 0.8, 0.3, 0.05};
+  const al::CosinePolynomial light = al::CosinePolynomial::from_legendre(light_c);
+  const double max_phase = phase.max_abs(), max_light = light.max_abs();
+  struct Case {
+    haze::Vec3 eye, dir, pos;
+    double sigma_t, t0, t1;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  const Case cases[] = {
+      {{0, 0, 0}, {1, 0, 0}, {5, 1, 0}, 0.3, 0.0, 10.0},     // forward / Olver
+      {{0, 0, 0}, {1, 0, 0}, {5, 1, 0}, 0.02, 0.0, inf},     // thin, to infinity
+      {{0, 0, 0}, {1, 0, 0}, {5, 0.2, 0}, 4.0, 4.9, 4.95},   // short, near the light
+      {{0, 0, 0}, {1, 0, 0}, {0, 1e-2, 0}, 0.5, 30.0, inf},  // far tail: H < 1, H v_a > 100
+      {{0, 0, 0}, {0.6, 0.8, 0}, {1, 3, 2}, 2.0, 0.5, 7.0},
+  };
+  al::ClosedFormMethod full;
+  int dropped_at_1e3 = 0;
+  for (const Case& c : cases) {
+    const al::RayLightGeometry g = al::ray_light_geometry(c.eye, c.dir, c.pos, haze::Vec3{0, 0, 1});
+    full.prepare(g, phase, light);
+    const double exact = full.evaluate(c.sigma_t, c.t0, c.t1);
+    EXPECT_EQ(full.total_order(), 63);
+    const double B = al::segment_bound(g, c.sigma_t, c.t0, c.t1, max_phase, max_light);
+    ASSERT_GT(B, 0);
+    int previous = 64;
+    for (double tol : {1e-12, 1e-9, 1e-6, 1e-3}) {
+      al::ClosedFormMethod m(tol);
+      m.prepare(g, phase, light);
+      const double L = m.evaluate(c.sigma_t, c.t0, c.t1);
+      EXPECT_TRUE(std::isfinite(L));
+      EXPECT_LE(std::abs(L - exact) / (std::abs(exact) + 1e-3 * B), tol) << tol;
+      EXPECT_LE(m.total_order(), previous) << tol;  // looser: never more terms
+      previous = m.total_order();
+    }
+    if (previous < 63) ++dropped_at_1e3;
+  }
+  EXPECT_GE(dropped_at_1e3, 3);  // g^n: the terms fall fast enough to drop on most rays
+  EXPECT_EQ(haze::methods::make_method("closed-form:1e-6")->name(), "closed-form:1e-06");
+  EXPECT_THROW(haze::methods::make_method("closed-form:0"), std::invalid_argument);
 }
 
 }  // namespace

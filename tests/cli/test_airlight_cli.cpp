@@ -57,8 +57,8 @@ TEST(AirlightCli, OneLinePerQueryAndErrorsByLine) {
   EXPECT_EQ(o.lines[0].rfind(R"j({"L":)j", 0), 0u) << o.lines[0];
 }
 
-// "tol": a requested mixed error. graded and gk take it (and meet it: the value is compared with
-// the closed form, exact to ~1e-15 on this segment); closed-form accepts it; a fixed-count
+// "tol": a requested mixed error. graded, gk and closed-form take it (and meet it: the value is
+// compared with the full-precision closed form, exact to ~1e-15 on this segment); a fixed-count
 // method, a doubly given tolerance and an out-of-range one are refused with the sentence.
 TEST(AirlightCli, RequestedTolerance) {
   const std::string base = R"j({"eye":[0,0,0],"dir":[2,0,0],"t0":0,"t1":10,"light":{"position":[5,1,0]},"medium":{"sigma_s":0.1,"sigma_a":0.3,"phase":"rayleigh"})j";
@@ -70,14 +70,14 @@ TEST(AirlightCli, RequestedTolerance) {
   ASSERT_EQ(o.lines.size(), 7u);
   const auto ref = nlohmann::json::parse(o.lines[0]);
   const double L = ref["L"].get<double>(), B = ref["bound"].get<double>();
-  for (int i : {1, 2}) {
+  for (int i : {1, 2, 3}) {
     const auto r = nlohmann::json::parse(o.lines[i]);
-    const double tol = i == 1 ? 1e-3 : 1e-9;
+    const double tol = i == 1 ? 1e-3 : i == 2 ? 1e-9 : 1e-6;
     EXPECT_LE(std::abs(r["L"].get<double>() - L) / (std::abs(L) + 1e-3 * B), tol) << o.lines[i];
   }
   EXPECT_EQ(nlohmann::json::parse(o.lines[1])["method"], "graded:0.001");
   EXPECT_EQ(nlohmann::json::parse(o.lines[2])["method"], "gk:1e-09");
-  EXPECT_EQ(o.lines[3], o.lines[0]);  // closed-form runs at full precision whatever tol
+  EXPECT_EQ(nlohmann::json::parse(o.lines[3])["method"], "closed-form:1e-06");
   EXPECT_EQ(o.lines[4], R"j({"error":"<stdin>:5: error: tol: method 'gauss:16' takes no tolerance (its accuracy is what its count buys); closed-form, graded and gk take one"})j");
   EXPECT_EQ(o.lines[5], R"j({"error":"<stdin>:6: error: tol: method 'gk:1e-3' names its tolerance already; give 'gk' with a tolerance, or the method alone"})j");
   EXPECT_EQ(o.lines[6], R"j({"error":"<stdin>:7: error: tol: tol must be a number in [1e-14, 0.1], got 0.5"})j");

@@ -14,9 +14,18 @@ namespace haze::airlight {
 // combination of scaled exponential integrals (derivation in closed_form.cpp).
 // Accuracy (mixed error, conventions §3) is gated by the test suite: ≤ 1e-12 for total order
 // ≤ 12 and ≤ 1e-10 for total order ≤ 32 over the stress tables in tests/airlight/reference.
+//
+// With a tolerance (`closed-form:TOL`, mixed error TOL in [1e-14, 0.1]), two shortcuts with
+// a-priori bounds, each spending at most half of TOL (derivations in closed_form.cpp):
+// prepare() drops the highest trigonometric terms γ_k whose sum of magnitudes is below
+// TOL·1e-3·max|γ|/4, and the far-tail route stops at ln(4.8e3·S/TOL) optical depths (S =
+// Σ_{k≥1}|γ_k| / max|γ|) instead of 46. Without one (tol = 0) nothing is dropped: the
+// values are those of full precision.
 class ClosedFormMethod final : public SegmentMethod {
  public:
-  std::string name() const override { return "closed-form"; }
+  explicit ClosedFormMethod(double tol = 0);
+  std::string name() const override;
+  double tolerance() const { return m_tol; }
   void prepare(const RayLightGeometry& geometry, const CosinePolynomial& phase,
                const CosinePolynomial& distribution) override;
   // On Olver's route (order above ~8) the first interval at a given σt after prepare() is one
@@ -46,6 +55,7 @@ class ClosedFormMethod final : public SegmentMethod {
   MomentRoute last_route() const { return m_last_route; }
 
  private:
+  void apply_tolerance();  // the shortcuts of m_tol on the γ just computed
   RayLightGeometry m_geometry;
   std::vector<double> m_phase_key;                 // Legendre coefficients of the cached phase
   std::vector<std::complex<double>> m_phase_trig;  // its trig coefficients, k = 0..N_Φ
@@ -62,6 +72,7 @@ class ClosedFormMethod final : public SegmentMethod {
   std::vector<unsigned char> m_lane_scalar;
   std::vector<double> m_lane_sigma;
   MomentRoute m_last_route = MomentRoute::forward;
+  double m_tol = 0;
 };
 
 // The closed form batched across rays: the lanes of one call come from several rays of one

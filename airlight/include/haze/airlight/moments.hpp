@@ -50,6 +50,9 @@ struct MomentWorkspace {
   std::vector<std::complex<double>> c, d;  // Olver's elimination coefficients (trig_moments)
   std::vector<std::complex<double>> piece;  // the far-tail route's moments of one piece
   std::vector<double> sums;  // scratch of the blocked sums
+  // Optical depth past the segment start at which the far-tail route stops (46: the rest is
+  // below e^{-46} = 1e-20 of the start; ClosedFormMethod with a tolerance sets less).
+  double far_tail_depth = 46;
   // trig_moment_sum's cache: the last three H (a ray's three colour channels), valid for the
   // γ of the calls since the last forget_gamma(); created by the first trig_moment_sum.
   std::unique_ptr<MomentCache> cache;
