@@ -695,6 +695,38 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
 
 }  // namespace
 
+RoutePlan plan_route(const SegmentEnds& s, std::size_t n, double far_tail_depth) {
+  // The tests of moments_impl in its order (the far tail's piece-length test is assumed to
+  // pass: it fails only for orders above ~1/Δθ of a piece, where Olver's route then runs).
+  RoutePlan p;
+  if (!(s.dv > 0)) {
+    p.route = MomentRoute::short_interval;
+    return p;
+  }
+  if (s.H == 0) return p;
+  if (std::isfinite(s.dv)) {
+    const double beta = 0.5 * (static_cast<double>(n) * s.dtheta + s.H * s.dv);
+    if (beta <= 2 && s.dv <= 0.1 * std::sqrt(1 + s.v_a * s.v_a)) {
+      p.route = MomentRoute::short_interval;
+      p.pieces = 1;
+      return p;
+    }
+  }
+  p.route = MomentRoute::forward;
+  if (n == 0) return p;
+  const double growth = homogeneous_growth(s.H, n, kForwardGrowthLimit);
+  if (growth <= kForwardGrowthLimit && growth * std::max(1.0, s.H * s.v_a) <= kForwardLossLimit) return p;
+  if (s.H < 1 && s.H * s.v_a > kForwardLossLimit) {
+    p.route = MomentRoute::short_interval;
+    p.pieces = std::ceil(0.5 * std::min(s.H * s.dv, far_tail_depth));
+    return p;
+  }
+  p.route = MomentRoute::olver;
+  const double root = std::sqrt(static_cast<double>(n)) + 10 / std::sqrt(s.H);
+  p.olver_steps = root * root;
+  return p;
+}
+
 MomentRoute trig_moments(const SegmentEnds& s, std::span<cplx> out, MomentWorkspace& ws) {
   return moments_impl(s, out, ws, {}, nullptr, nullptr);
 }

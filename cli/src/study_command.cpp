@@ -157,8 +157,6 @@ std::vector<std::string> expand(const std::string& m) {
   if (m == "taylor") return sweep({2, 4, 6, 8});                          // Taylor terms
   if (m == "graded" || m == "gk" || m == "auto")  // requested tolerances
     return {m + ":1e-3", m + ":1e-6", m + ":1e-9", m + ":1e-12"};
-  // Full precision, then the requested tolerances.
-  if (m == "closed-form") return {m, m + ":1e-3", m + ":1e-6", m + ":1e-9", m + ":1e-12"};
   return {m};
 }
 
@@ -236,7 +234,9 @@ struct Options {
   bool high_order = false;
   std::vector<std::string> methods{"closed-form",    "paper",          "gauss",       "raymarch",
                                    "raymarch-angle", "mc-equiangular", "mc-distance", "mc-mis",
-                                   "sun2005",        "taylor",         "graded",      "gk"};
+                                   "sun2005",        "taylor",         "graded",      "gk",
+                                   "auto",           "closed-form:1e-3", "closed-form:1e-6",
+                                   "closed-form:1e-9", "closed-form:1e-12"};
   int subsample = 1;
   std::string csv;
   double min_ns = 20000;
@@ -341,8 +341,8 @@ haze::cli::Registration reg{
       sub.add_flag("--high-order", o->high_order, "also run segments_high_order.jsonl beside --table");
       sub.add_option("--methods", o->methods,
                      "methods: a family (gauss, raymarch, raymarch-angle, mc-equiangular, mc-distance, "
-                     "mc-mis, sun2005, taylor, graded, gk) sweeps its default counts or tolerances "
-                     "(graded, gk: 1e-3, 1e-6, 1e-9, 1e-12); name:N is one setting")
+                     "mc-mis, sun2005, taylor, graded, gk, auto) sweeps its default counts or tolerances "
+                     "(graded, gk, auto: 1e-3, 1e-6, 1e-9, 1e-12); name:N is one setting (closed-form:1e-6)")
           ->delimiter(',');
       sub.add_option("--subsample", o->subsample, "use every K-th row")->check(CLI::PositiveNumber);
       sub.add_option("--csv", o->csv, "write one line per method, parameter and row");

@@ -216,7 +216,7 @@ void add_panel(const Segment& sg, const Panel& p, const Rule& rule, Nodes& out) 
   detail::panel_nodes(np, rule.x.data(), rule.w.data(), n, &out.s[at], &out.c[at], &out.w[at]);
 }
 
-class QuadratureMethod : public airlight::SegmentMethod {
+class QuadratureMethod : public GradedQuadrature {
  public:
   QuadratureMethod(QuadratureKind kind, double tol, const GradedMultipliers* given)
       : m_kind(kind), m_tol(std::clamp(tol, 1e-14, 0.1)),
@@ -261,6 +261,25 @@ class QuadratureMethod : public airlight::SegmentMethod {
     const double r = m_kind == QuadratureKind::graded ? graded(sg) : adaptive(sg);
     const double a = std::exp(sg.log_pref) * r;
     return std::isfinite(a) ? a : 0.0;
+  }
+
+  int planned_nodes(double sigma_t, double t0, double t1) const override {
+    if (!(t1 > t0) || m_phase == nullptr || !(sigma_t >= 0)) return 0;
+    Segment sg;
+    if (!segment(sigma_t, t0, t1, sg)) return 0;
+    Panel p[3];
+    const int np = panels(sg, m_kind == QuadratureKind::graded, p);
+    int total = 0;
+    for (int k = 0; k < np; ++k) {
+      const int n = node_count(extent(sg, p[k]), p[k].var);
+      if (p[k].var == Var::s_laguerre) {
+        total += std::min(n, kMaxNodes);
+        continue;
+      }
+      const int pieces = (n + kPieceNodes - 1) / kPieceNodes;
+      total += pieces == 1 ? n : pieces * std::min(kMaxNodes, (n + pieces - 1) / pieces + 4);
+    }
+    return total;
   }
 
  private:
@@ -519,6 +538,10 @@ GradedMultipliers graded_multipliers(double tol) {
 
 std::unique_ptr<airlight::SegmentMethod> make_quadrature_method(QuadratureKind kind, double tol) {
   return std::make_unique<QuadratureMethod>(kind, tol, nullptr);
+}
+
+std::unique_ptr<GradedQuadrature> make_graded_quadrature(double tol) {
+  return std::make_unique<QuadratureMethod>(QuadratureKind::graded, tol, nullptr);
 }
 
 std::unique_ptr<airlight::SegmentMethod> make_graded_method_with_multipliers(const GradedMultipliers& m) {

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "haze/airlight/closed_form.hpp"
+#include "haze/methods/auto.hpp"
 #include "haze/methods/numerical.hpp"
 #include "haze/methods/paper.hpp"
 #include "haze/methods/quadrature.hpp"
@@ -21,7 +22,7 @@ namespace {
 
 constexpr std::string_view kNames =
     "closed-form, closed-form:TOL, paper, gauss:N, raymarch:N, raymarch-angle:N, mc:N, mc-equiangular:N, "
-    "mc-distance:N, mc-mis:N, sun2005, sun2005:N, taylor:K, graded:TOL, graded-m:M[/M/M], gk:TOL";
+    "mc-distance:N, mc-mis:N, sun2005, sun2005:N, taylor:K, graded:TOL, graded-m:M[/M/M], gk:TOL, auto:TOL";
 
 [[noreturn]] void bad_parameter(std::string_view name, std::string_view what, std::string_view got) {
   throw std::invalid_argument("method '" + std::string(name) + "': the " + std::string(what) + ", got '" +
@@ -65,7 +66,7 @@ std::unique_ptr<airlight::SegmentMethod> make_method(std::string_view name) {
       {"mc-distance", NumericalKind::mc_distance},
       {"mc-mis", NumericalKind::mc_mis},
   };
-  if (name == "graded" || name == "gk")
+  if (name == "graded" || name == "gk" || name == "auto")
     throw std::invalid_argument("method '" + std::string(name) + "' needs a tolerance: '" + std::string(name) +
                                 ":1e-6', or a tolerance beside it (haze airlight's \"tol\", haze render's --tolerance)");
   const auto colon = name.find(':');
@@ -74,6 +75,7 @@ std::unique_ptr<airlight::SegmentMethod> make_method(std::string_view name) {
     // Sun et al. 2005 with an N × N table of F(u, v); Pegoraro et al. 2009 with K Taylor terms.
     if (family == "sun2005") return make_sun2005_method(count_after(name, param, 2, 4096));
     if (family == "taylor") return make_taylor2009_method(count_after(name, param, 1, 8));
+    if (family == "auto") return std::make_unique<AutoMethod>(number_after(name, param, 1e-14, 0.1, "tolerance"));
     if (family == "closed-form")
       return std::make_unique<airlight::ClosedFormMethod>(number_after(name, param, 1e-14, 0.1, "tolerance"));
     if (family == "graded") return make_quadrature_method(QuadratureKind::graded, number_after(name, param, 1e-14, 0.1, "tolerance"));
@@ -106,19 +108,19 @@ std::string with_tolerance(std::string_view method, double tol) {
     throw std::invalid_argument(buf);
   }
   const std::string name(method);
-  if (method == "closed-form" || method == "graded" || method == "gk") {
+  if (method == "closed-form" || method == "graded" || method == "gk" || method == "auto") {
     char buf[48];
     std::snprintf(buf, sizeof buf, "%s:%.17g", name.c_str(), tol);
     return buf;
   }
   const std::string_view family = method.substr(0, method.find(':'));
-  if (family == "closed-form" || family == "graded" || family == "gk" || family == "graded-m")
+  if (family == "closed-form" || family == "graded" || family == "gk" || family == "graded-m" || family == "auto")
     throw std::invalid_argument("method '" + name + "' names its tolerance already; give '" + std::string(family) +
                                 "' with a tolerance, or the method alone");
   make_method(method);  // an unknown name gets the list of names
   throw std::invalid_argument("method '" + name +
                               "' takes no tolerance (its accuracy is what its count buys); "
-                              "closed-form, graded and gk take one");
+                              "closed-form, graded, gk and auto take one");
 }
 
 std::unique_ptr<airlight::PiecewiseMethod> make_piecewise_method(std::string_view name) {

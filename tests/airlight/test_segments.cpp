@@ -315,7 +315,7 @@ TEST(Segments, EveryToleranceIsMetOnEveryRow) {
     table.insert(table.end(), more.begin(), more.end());
   }
   ASSERT_GE(table.size(), 1300u);
-  for (const char* family : {"closed-form", "graded", "gk"})
+  for (const char* family : {"closed-form", "graded", "gk", "auto"})
     for (const char* tol : {"1e-3", "1e-6", "1e-9", "1e-12"}) {
       const std::string name = std::string(family) + ":" + tol;
       const double gate = std::stod(tol);

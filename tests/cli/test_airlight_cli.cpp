@@ -78,7 +78,7 @@ TEST(AirlightCli, RequestedTolerance) {
   EXPECT_EQ(nlohmann::json::parse(o.lines[1])["method"], "graded:0.001");
   EXPECT_EQ(nlohmann::json::parse(o.lines[2])["method"], "gk:1e-09");
   EXPECT_EQ(nlohmann::json::parse(o.lines[3])["method"], "closed-form:1e-06");
-  EXPECT_EQ(o.lines[4], R"j({"error":"<stdin>:5: error: tol: method 'gauss:16' takes no tolerance (its accuracy is what its count buys); closed-form, graded and gk take one"})j");
+  EXPECT_EQ(o.lines[4], R"j({"error":"<stdin>:5: error: tol: method 'gauss:16' takes no tolerance (its accuracy is what its count buys); closed-form, graded, gk and auto take one"})j");
   EXPECT_EQ(o.lines[5], R"j({"error":"<stdin>:6: error: tol: method 'gk:1e-3' names its tolerance already; give 'gk' with a tolerance, or the method alone"})j");
   EXPECT_EQ(o.lines[6], R"j({"error":"<stdin>:7: error: tol: tol must be a number in [1e-14, 0.1], got 0.5"})j");
 }

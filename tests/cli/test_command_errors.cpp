@@ -131,7 +131,7 @@ TEST(StudyErrors, MissingOrMalformedTableAndBadMethodsOrOptions) {
   // Methods are checked before the run: unknown names and bad counts are usage errors.
   r = run(d, "study --table good.jsonl --methods closed-form,nope");
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err.rfind("haze study: --methods: unknown method 'nope' (expected one of: closed-form, paper, "
+  EXPECT_EQ(r.err.rfind("haze study: --methods: unknown method 'nope' (expected one of: closed-form, closed-form:TOL, paper, "
                         "gauss:N, ",
                         0),
             0u)

@@ -35,6 +35,17 @@ SegmentEnds segment_ends(const RayLightGeometry& geometry, double sigma_t, doubl
 // Which evaluation route trig_moments took (for tests, studies and statistics).
 enum class MomentRoute { zero_extinction, forward, olver, short_interval };
 
+// The route trig_moments / trig_moment_sum would take for these ends and highest order n, and
+// its size, without computing any moment (for cost models: methods/auto.hpp). `pieces`: the
+// far-tail route's short pieces (0 on the others); `olver_steps`: an estimate of Olver's
+// elimination length, (√n + 10/√H)² (moments.cpp: c ≈ 7-15 by the stopping level).
+struct RoutePlan {
+  MomentRoute route = MomentRoute::zero_extinction;
+  double pieces = 0;
+  double olver_steps = 0;
+};
+RoutePlan plan_route(const SegmentEnds& ends, std::size_t n, double far_tail_depth = 46);
+
 // trig_moment_sum's cache of Olver's adjoint solutions for the last three H (src/moments_detail.hpp).
 struct MomentCache;
 

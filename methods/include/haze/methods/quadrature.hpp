@@ -52,6 +52,14 @@ enum class QuadratureKind { graded, adaptive_kronrod };
 
 // tol in [1e-14, 0.1] (the caller validates; values outside are clamped).
 std::unique_ptr<airlight::SegmentMethod> make_quadrature_method(QuadratureKind kind, double tol);
+// The graded rule with its plan exposed (for auto's cost model, auto.hpp).
+class GradedQuadrature : public airlight::SegmentMethod {
+ public:
+  // The nodes evaluate(sigma_t, t0, t1) would use after the last prepare() (0 where it
+  // returns 0 without evaluating), from the same a-priori model, without evaluating Φ·D.
+  virtual int planned_nodes(double sigma_t, double t0, double t1) const = 0;
+};
+std::unique_ptr<GradedQuadrature> make_graded_quadrature(double tol);
 
 // Node-count multipliers of the graded rule per panel kind: near (φ), middle (ρ), far (s).
 struct GradedMultipliers {
