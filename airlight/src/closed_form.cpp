@@ -220,7 +220,10 @@ void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePol
 
 double ClosedFormMethod::evaluate(double sigma_t, double t0, double t1) {
   if (!(t1 > t0)) return 0;
-  const SegmentEnds ends = segment_ends(m_geometry, sigma_t, t0, t1);
+  return evaluate_ends(segment_ends(m_geometry, sigma_t, t0, t1));
+}
+
+double ClosedFormMethod::evaluate_ends(const SegmentEnds& ends) {
   const double sum = trig_moment_sum(ends, m_gamma, m_moments, m_workspace, m_last_route);
   if (sum == 0 || !std::isfinite(sum)) return 0;
   // e^{log prefactor} · sum, combined in the exponent so that neither factor over- or

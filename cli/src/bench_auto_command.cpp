@@ -1,7 +1,9 @@
 // haze bench auto: measures the cost model of auto:TOL (methods/auto.hpp) on random segments
 // that are not the test tables, fits its constants by weighted least squares, and reports how
 // its choice compares with each of its two parts and with the per-segment best (the oracle),
-// all from the timings of this run.
+// all from the timings of this run: auto(compiled) and auto(fitted) sum the measured time of
+// the part each model picks (the choice's quality alone); auto(timed) is auto:TOL itself timed,
+// its decision's own cost included.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -134,7 +136,7 @@ int run(const Options& o) {
   const std::vector<Sample> samples = random_samples(o.count, rng, poly);
   const double tols[] = {1e-3, 1e-6, 1e-9, 1e-12};
   struct Measured {
-    double prep = 0, closed_form = 0, graded[4] = {}, nodes[4] = {};
+    double prep = 0, closed_form = 0, graded[4] = {}, nodes[4] = {}, automatic[4] = {};
     al::RoutePlan route;
     double np = 0, nd = 0;
   };
@@ -142,7 +144,11 @@ int run(const Options& o) {
   double sink = 0;
   al::ClosedFormMethod cf;
   std::vector<std::unique_ptr<hm::GradedQuadrature>> graded;
-  for (double t : tols) graded.push_back(hm::make_graded_quadrature(t));
+  std::vector<std::unique_ptr<hm::AutoMethod>> autos;
+  for (double t : tols) {
+    graded.push_back(hm::make_graded_quadrature(t));
+    autos.push_back(std::make_unique<hm::AutoMethod>(t));
+  }
   std::printf("haze bench auto: %d random segments (seed %u), one thread, >= %.0f ns per timing\n", o.count, o.seed,
               o.min_ns);
   for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -163,6 +169,9 @@ int run(const Options& o) {
       m.nodes[k] = q.planned_nodes(s.sigma_t, s.t0, s.t1);
       m.graded[k] = time_ns([&] { q.prepare(s.geometry, ph, li); return q.evaluate(s.sigma_t, s.t0, s.t1); },
                             o.min_ns, sink);
+      auto& a = *autos[k];
+      m.automatic[k] = time_ns([&] { a.prepare(s.geometry, ph, li); return a.evaluate(s.sigma_t, s.t0, s.t1); },
+                               o.min_ns, sink);
     }
   }
   // Fits: prepare; each route's evaluation (closed form minus its prepare); graded over all tolerances.
@@ -203,16 +212,17 @@ int run(const Options& o) {
               fitted.o0, fitted.o1, fitted.g0, fitted.g1, fitted.g2);
   // The choice of the compiled-in model and of the model just fitted, against each part and the oracle.
   const hm::AutoCostModel compiled = hm::measured_auto_cost_model();
-  std::printf("%-8s %12s %12s %12s %14s %14s %8s\n", "tol", "closed-form", "graded", "oracle", "auto(compiled)",
-              "auto(fitted)", "cf-pick");
+  std::printf("%-8s %12s %12s %12s %14s %14s %12s %8s\n", "tol", "closed-form", "graded", "oracle",
+              "auto(compiled)", "auto(fitted)", "auto(timed)", "cf-pick");
   for (int k = 0; k < 4; ++k) {
-    double sum_cf = 0, sum_g = 0, sum_best = 0, sum_auto[2] = {0, 0};
+    double sum_cf = 0, sum_g = 0, sum_best = 0, sum_auto[2] = {0, 0}, sum_timed = 0;
     int picks = 0;
     for (std::size_t i = 0; i < meas.size(); ++i) {
       const Measured& m = meas[i];
       sum_cf += m.closed_form;
       sum_g += m.graded[k];
       sum_best += std::min(m.closed_form, m.graded[k]);
+      sum_timed += m.automatic[k];
       for (int w = 0; w < 2; ++w) {
         const hm::AutoCostModel& c = w == 0 ? compiled : fitted;
         const double n1 = m.np + m.nd - 1;
@@ -231,8 +241,8 @@ int run(const Options& o) {
       }
     }
     const double n = static_cast<double>(meas.size());
-    std::printf("%-8.0e %12.0f %12.0f %12.0f %14.0f %14.0f %8d   (mean ns per segment)\n", tols[k], sum_cf / n,
-                sum_g / n, sum_best / n, sum_auto[0] / n, sum_auto[1] / n, picks);
+    std::printf("%-8.0e %12.0f %12.0f %12.0f %14.0f %14.0f %12.0f %8d   (mean ns per segment)\n", tols[k],
+                sum_cf / n, sum_g / n, sum_best / n, sum_auto[0] / n, sum_auto[1] / n, sum_timed / n, picks);
   }
   std::printf("(checksum %.6g)\n", sink);
   return haze::cli::exit_ok;

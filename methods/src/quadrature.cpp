@@ -157,6 +157,7 @@ struct Segment {
   double phi_a = 0;     // atan v_a
   double dv1 = 0;       // end of the near panel, minus v_a
   double dvend = 0;     // end of the integration (cut or segment end) minus v_a; ∞ when H = 0
+  double dv = 0;        // v_b - v_a (∞ for an infinite segment)
   double log_pref = 0;  // ln(e^{-σt(t0 + d0)} / h)
   bool cut = false;     // the integration ends at the extinction cut (the segment runs beyond it)
 };
@@ -236,6 +237,7 @@ class QuadratureMethod : public GradedQuadrature {
   void prepare(const RayLightGeometry& geometry, const CosinePolynomial& phase,
                const CosinePolynomial& distribution) override {
     m_g = geometry;
+    m_plan.valid = false;
     m_phase = &phase;
     m_dist = &distribution;
     m_order = phase.order() + distribution.order();
@@ -257,22 +259,43 @@ class QuadratureMethod : public GradedQuadrature {
   double evaluate(double sigma_t, double t0, double t1) override {
     if (!(t1 > t0) || m_phase == nullptr || !(sigma_t >= 0)) return 0;
     Segment sg;
-    if (!segment(sigma_t, t0, t1, sg)) return 0;
-    const double r = m_kind == QuadratureKind::graded ? graded(sg) : adaptive(sg);
+    double r;
+    if (m_plan.valid && m_plan.sigma_t == sigma_t && m_plan.t0 == t0 && m_plan.t1 == t1) {
+      // planned_nodes() just planned this segment: its panels and counts are reused.
+      m_plan.valid = false;
+      if (!m_plan.live) return 0;
+      sg = m_plan.sg;
+      r = graded_panels(sg, m_plan.p, m_plan.n, m_plan.count);
+    } else {
+      if (!segment(sigma_t, t0, t1, sg)) return 0;
+      r = m_kind == QuadratureKind::graded ? graded(sg) : adaptive(sg);
+    }
     const double a = std::exp(sg.log_pref) * r;
     return std::isfinite(a) ? a : 0.0;
   }
 
-  int planned_nodes(double sigma_t, double t0, double t1) const override {
-    if (!(t1 > t0) || m_phase == nullptr || !(sigma_t >= 0)) return 0;
-    Segment sg;
-    if (!segment(sigma_t, t0, t1, sg)) return 0;
-    Panel p[3];
-    const int np = panels(sg, m_kind == QuadratureKind::graded, p);
+  // (Graded only; kept for the next evaluate() of the same segment.)
+  int planned_nodes(double sigma_t, double t0, double t1, airlight::SegmentEnds* ends) const override {
+    if (ends) *ends = airlight::SegmentEnds{};
+    Plan& pl = m_plan;
+    pl = Plan{};
+    pl.valid = m_kind == QuadratureKind::graded;
+    pl.sigma_t = sigma_t;
+    pl.t0 = t0;
+    pl.t1 = t1;
+    if (!(t1 > t0) || m_phase == nullptr || !(sigma_t >= 0) || !segment(sigma_t, t0, t1, pl.sg)) return 0;
+    pl.live = true;
+    if (ends) {
+      ends->H = pl.sg.H;
+      ends->v_a = pl.sg.va;
+      ends->dv = pl.sg.dv;
+    }
+    pl.n = panels(pl.sg, m_kind == QuadratureKind::graded, pl.p);
     int total = 0;
-    for (int k = 0; k < np; ++k) {
-      const int n = node_count(extent(sg, p[k]), p[k].var);
-      if (p[k].var == Var::s_laguerre) {
+    for (int k = 0; k < pl.n; ++k) {
+      const int n = node_count(extent(pl.sg, pl.p[k]), pl.p[k].var);
+      pl.count[k] = n;
+      if (pl.p[k].var == Var::s_laguerre) {
         total += std::min(n, kMaxNodes);
         continue;
       }
@@ -302,6 +325,7 @@ class QuadratureMethod : public GradedQuadrature {
     // The cut: the tail beyond τ optical depths is at most e^{-τ} of the start's integrand per
     // unit angle, so τ = ln(1e3 / tol) + 1 leaves it below the tolerance's share of 1e-3 B.
     sg.dvend = dvb;
+    sg.dv = dvb;
     sg.cut = false;
     if (sg.H > 0) {
       const double tau = std::min(36.0, std::log(1e3 / m_tol) + 1);
@@ -405,11 +429,18 @@ class QuadratureMethod : public GradedQuadrature {
 
   double graded(const Segment& sg) {
     Panel p[3];
+    int count[3];
     const int np = panels(sg, true, p);
+    for (int k = 0; k < np; ++k) count[k] = node_count(extent(sg, p[k]), p[k].var);
+    return graded_panels(sg, p, np, count);
+  }
+
+  // The graded rule on panels p[0..np) with count[k] nodes each (node_count's model).
+  double graded_panels(const Segment& sg, const Panel* p, int np, const int* count) {
     m_nodes.clear();
     const Rules& r = rules();
     for (int k = 0; k < np; ++k) {
-      const int n = node_count(extent(sg, p[k]), p[k].var);
+      const int n = count[k];
       if (p[k].var == Var::s_laguerre) {
         add_panel(sg, p[k], r.laguerre[std::min(n, kMaxNodes)], m_nodes);
         continue;
@@ -498,6 +529,15 @@ class QuadratureMethod : public GradedQuadrature {
   double m_tol;
   GradedMultipliers m_mult;
   bool m_fixed_mult;  // graded-m:M (the multiplier as given; the cut then assumes tol 1e-12)
+  // The last planned_nodes() segment and its plan.
+  struct Plan {
+    bool valid = false, live = false;
+    double sigma_t = 0, t0 = 0, t1 = 0;
+    Segment sg;
+    Panel p[3];
+    int n = 0, count[3] = {0, 0, 0};
+  };
+  mutable Plan m_plan;
   RayLightGeometry m_g;
   const CosinePolynomial* m_phase = nullptr;
   const CosinePolynomial* m_dist = nullptr;

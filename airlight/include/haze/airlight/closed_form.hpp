@@ -34,6 +34,9 @@ class ClosedFormMethod final : public SegmentMethod {
   // interval of the ray in that channel, the first too, costs O(K) multiply-adds
   // (trig_moment_sum in moments.hpp). The last three H (a ray's colour channels) are kept.
   double evaluate(double sigma_t, double t0, double t1) override;
+  // The same from the segment's ends (segment_ends of the last prepare()'s geometry, t1 > t0),
+  // for callers that have formed them already.
+  double evaluate_ends(const SegmentEnds& ends);
   // Batched evaluate (SIMD over lanes, batch.hpp): out[i] = A(t0[i], t1[i]) at extinction
   // sigma_t[i], for segments of the last prepare()'s ray and light; the lanes are typically
   // the colour channels times the ray's lit intervals, in any order. Equal to evaluate() bit for

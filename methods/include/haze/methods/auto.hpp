@@ -59,6 +59,9 @@ class AutoMethod final : public airlight::SegmentMethod {
   bool last_was_closed_form() const { return m_last_closed_form; }
 
  private:
+  double prepare_cost() const;  // 0 once the closed form is prepared for this (ray, light)
+  double route_cost(const airlight::RoutePlan& route) const;
+  double graded_cost(int nodes) const;
   double m_tol;
   AutoCostModel m_model;
   airlight::ClosedFormMethod m_closed_form;

@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "haze/airlight/method.hpp"
+#include "haze/airlight/moments.hpp"
 
 namespace haze::methods {
 
@@ -57,7 +58,9 @@ class GradedQuadrature : public airlight::SegmentMethod {
  public:
   // The nodes evaluate(sigma_t, t0, t1) would use after the last prepare() (0 where it
   // returns 0 without evaluating), from the same a-priori model, without evaluating Φ·D.
-  virtual int planned_nodes(double sigma_t, double t0, double t1) const = 0;
+  // `ends`, when given, receives the segment's H = σt·h, v_a and Δv = v_b - v_a (+∞ for an
+  // infinite segment; 0 when the rule returns 0), as the rule forms them.
+  virtual int planned_nodes(double sigma_t, double t0, double t1, airlight::SegmentEnds* ends = nullptr) const = 0;
 };
 std::unique_ptr<GradedQuadrature> make_graded_quadrature(double tol);
 
