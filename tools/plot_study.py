@@ -44,6 +44,7 @@ TYPICAL = {  # method -> the settings shown in the stability maps and the failur
     "taylor": ["4", "6"],
     "graded": ["1e-6"],
     "gk": ["1e-6"],
+    "auto": ["1e-6"],
 }
 # A method that ran on fewer than this fraction of a mode's rows (sun2005: isotropic rows only;
 # paper: total order <= its cap) is left out of that mode's chart; above it, the legend says
@@ -51,7 +52,8 @@ TYPICAL = {  # method -> the settings shown in the stability maps and the failur
 MIN_COVERAGE = 0.5
 FLOOR = 1e-17  # errors of exactly 0 are drawn here
 STYLE = {
-    "closed-form": dict(color="black", marker="*", ms=12, lw=0),
+    # closed-form: full precision (param 0, drawn first) and then closed-form:TOL, one curve.
+    "closed-form": dict(color="black", marker="*", ms=12, lw=2),
     "paper": dict(color="grey", marker="X", ms=9, lw=0),
     "gauss": dict(color="tab:blue", marker="o"),
     "raymarch": dict(color="tab:orange", marker="s"),
@@ -63,6 +65,7 @@ STYLE = {
     "taylor": dict(color="tab:pink", marker="p"),
     "graded": dict(color="tab:cyan", marker="d", lw=2.5),
     "gk": dict(color="tab:gray", marker="<", lw=2.5),
+    "auto": dict(color="tab:red", marker="*", ms=9, lw=2.5, ls="--"),
 }
 
 
@@ -177,7 +180,7 @@ def summary_md(table, sizes, out):
     lines = ["# Fastest setting reaching a worst-case mixed error", "",
              "Per mode and method: the setting with the lowest median ns whose worst mixed error over the "
              "mode's rows is at most the target (median / mean ns per segment; N is the count or, for "
-             "graded and gk, the requested tolerance; — if none in the sweep). Timings from one run. "
+             "graded, gk, auto and closed-form:TOL, the requested tolerance, 0 for the closed form at full precision; — if none in the sweep). Timings from one run. "
              "A method that ran on only part of a mode's rows (sun2005: isotropic rows; paper: total "
              "order within its cap) is marked with the rows it covers, or left blank (·) below half.", ""]
     methods = list(dict.fromkeys(m for (_, m, _) in table))
