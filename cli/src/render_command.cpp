@@ -107,8 +107,8 @@ class ProgressBar {
 
 int run(Options o) {
   if (o.tolerance != 0) {
-    // The method at that mixed error (graded:TOL, gk:TOL; the closed form is always at full
-    // precision): the EXR's haze:method then names the tolerance it ran at.
+    // The method at that mixed error (graded:TOL, gk:TOL, auto:TOL; the renderer's closed form
+    // stays at full precision): the EXR's haze:method then names the tolerance it ran at.
     if (o.method == "mc") {
       std::fprintf(stderr, "haze render: error: --tolerance: the Monte Carlo reference takes no tolerance "
                            "(its error is its standard error: raise --spp)\n");
@@ -259,12 +259,12 @@ haze::cli::Registration reg{
           ->required()
           ->allow_extra_args(false);
       sub.add_option("--method", o->method,
-                     "Segment integral as in haze airlight (closed-form, graded:TOL, gk:TOL, paper, gauss:N, "
+                     "Segment integral as in haze airlight (closed-form, graded:TOL, gk:TOL, auto:TOL, paper, gauss:N, "
                      "raymarch:N, raymarch-angle:N, ...) or mc (Monte Carlo reference with shadow rays)")
           ->capture_default_str();
       sub.add_option("--tolerance", o->tolerance,
                      "Requested mixed error of every segment integral, in [1e-14, 0.1], for a method that "
-                     "takes one (--method graded or gk; closed-form accepts it and stays at full precision)");
+                     "takes one (--method graded, gk or auto; closed-form accepts it and stays at full precision)");
       sub.add_option("--shadows", o->shadows,
                      "Volumetric shadows: exact (shadow volumes: exact lit intervals), sampled:N (N shadow "
                      "rays per ray and light, refined by bisection) or none")
