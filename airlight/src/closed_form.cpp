@@ -116,7 +116,9 @@ std::string ClosedFormMethod::name() const {
   return buf;
 }
 
-// The shortcuts of a requested mixed error TOL (closed_form.hpp). With X = max_k |γ_k|:
+// The shortcuts of a requested mixed error TOL (closed_form.hpp), the first two each within
+// TOL/2 (they act on different routes, the third with the second's far tail: its pieces' sum
+// is bounded by the same TOL/2 as each short interval, the pieces' weights summing to < 1.2). With X = max_k |γ_k|:
 // |γ_k| = |(1/2π) ∫ Φ D e^{-ikθ} dθ| ≤ max|Φ D| on the circle ≤ max|Φ|·max|D|, so
 // X·M_0·e^{-σt(t0+d0)}/h ≤ B of conventions §3 (B's integral over the segment is the
 // prefactor times M_0 = ∫ e^{-H(v - v_a)} dθ), and |M_k| ≤ M_0 for every k.
@@ -128,8 +130,26 @@ std::string ClosedFormMethod::name() const {
 //     piece's (1 - e^{-2})/H · 2/(1 + (v_a + 2/H)²) ≥ 2/(1.2 H (1 + v_a²)) (there 2/H ≤
 //     v_a/50); so the sum changes by at most 2 Σ_{k≥1}|γ_k| · 1.2 e^{-c} M_0, a mixed error
 //     ≤ 2.4e3 e^{-c} S with S = Σ_{k≥1}|γ_k|/X, and c = ln(4.8e3 S/TOL) keeps it ≤ TOL/2.
+//  3. The short-interval rule (moments.cpp; bandwidth β = (NΔθ + HΔv)/2 ≤ 2, the singularity
+//     at θ = π/2 at least 10 interval lengths away) with n Gauss–Legendre nodes: on the
+//     Bernstein ellipse E_ρ of the interval (ρ ≤ 20) the integrand is at most e^{βb} times its
+//     size on the interval, b = (ρ - 1/ρ)/2, so each node rule's error is at most
+//     E_n = min_ρ (64/15) e^{2b} ρ^{-2n}/(ρ² - 1) (Trefethen 2008, Thm 4.5) of
+//     Σ|γ_k| ≤ (2N + 1) X times the interval; M_0 ≥ Δθ e^{-HΔv} ≥ Δθ e^{-4}, so the mixed
+//     error is ≤ (2N + 1) e^4 1e3 E_n, and n is the fewest nodes with that ≤ TOL/2 (the far
+//     tail's pieces are shorter still). The E_n below are that minimum over ρ, computed once.
+int short_rule_nodes(double tol, std::size_t n) {
+  static constexpr double kE[13] = {0,       0,       0,        6.79e-4,  8.59e-6,  7.21e-8, 4.32e-10,
+                                    1.94e-12, 6.76e-15, 1.88e-17, 4.71e-20, 1.18e-22, 2.94e-25};
+  const double limit = 0.5 * tol / ((2.0 * static_cast<double>(n) + 1) * std::exp(4.0) * 1e3);
+  for (int nodes = 4; nodes < 12; ++nodes)
+    if (kE[nodes] <= limit) return nodes;
+  return 12;
+}
+
 void ClosedFormMethod::apply_tolerance() {
   m_workspace.far_tail_depth = 46;
+  m_workspace.short_nodes = 12;
   if (m_tol == 0 || m_gamma.size() <= 1) return;
   // |Re γ| + |Im γ| ≥ |γ| stands for |γ| in the sums (no square root per term: it only
   // makes the tail and S larger, the bounds safer).
@@ -147,6 +167,7 @@ void ClosedFormMethod::apply_tolerance() {
   for (std::size_t k = 1; k < keep; ++k) s += mag(m_gamma[k]);
   s /= x;
   m_workspace.far_tail_depth = std::min(46.0, std::log(4.8e3 * std::max(s, 1.0) / m_tol));
+  m_workspace.short_nodes = short_rule_nodes(m_tol, keep - 1);
 }
 
 void ClosedFormMethod::prepare(const RayLightGeometry& geometry, const CosinePolynomial& phase,
@@ -242,6 +263,11 @@ void ClosedFormMethod::evaluate_batch(std::span<const double> sigma_t, std::span
   const std::size_t n = out.size();
   assert(sigma_t.size() == n && t0.size() == n && t1.size() == n &&
          "evaluate_batch: spans of unequal length");
+  if (m_tol > 0) {
+    // The kernels run the full-precision rules; the shortcuts of a tolerance are scalar.
+    for (std::size_t i = 0; i < n; ++i) out[i] = evaluate(sigma_t[i], t0[i], t1[i]);
+    return;
+  }
   if (m_lane_scalar.size() < n) m_lane_scalar.resize(n);
   closed_form_batch(m_batch_ray, sigma_t.data(), t0.data(), t1.data(), n, out.data(),
                     m_lane_scalar.data(), m_batch_scratch);

@@ -129,14 +129,14 @@ inline void sin_cos_small(double x, double& sn, double& cs) {
 
 // On this route Δθ = 2 atan(Δv/(1 + v_a v_b)) ≤ 2Δv/(1 + v_a²) ≤ 0.2, so every node's
 // δ/2 ≤ 0.1 (and the far tail's pieces are shorter still).
-void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
-  const GaussLegendreRule& gl = gauss_legendre(12);
+void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out, int nodes) {
+  const GaussLegendreRule& gl = gauss_legendre(nodes);
   for (auto& m : out) m = 0;
   const double half = 0.5 * s.dtheta;
   const double q = 1 + s.v_a * s.v_a;
   double dv[12], f[12];
   cplx rot[12];
-  for (int j = 0; j < 12; ++j) {
+  for (int j = 0; j < nodes; ++j) {
     const double delta = half * (1 + gl.nodes[j]);  // θ_j - θa
     // v(θa + δ) - v_a = q tan(δ/2) / (1 - v_a tan(δ/2)) (tangent addition) = q s/(c - v_a s)
     // with s, c the sine and cosine of δ/2; e^{iδ} = (c² - s², 2sc).
@@ -145,13 +145,13 @@ void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
     dv[j] = -(s.H * (q * sn / (cs - s.v_a * sn)));
     rot[j] = cplx((cs - sn) * (cs + sn), 2 * (sn * cs));
   }
-  detail::lane_exp_n(dv, f, 12);  // the twelve e^{-H (v_j - v_a)} in one call
+  detail::lane_exp_n(dv, f, nodes);  // every e^{-H (v_j - v_a)} in one call
   // M_k = Σ_j w_j f_j e^{ikθ_j}, the powers by running products per node. The loop over k is
   // outside so that the twelve nodes' products are independent chains (the order of every
   // operation, and so every bit, is that of a loop over nodes outside: each M_k still adds
   // the nodes in order j = 0..11, as the kernels' ShortIntervalSum does).
   double er[12], ei[12], pr[12], pi[12];
-  for (int j = 0; j < 12; ++j) {
+  for (int j = 0; j < nodes; ++j) {
     const cplx e = detail::cmul(a.e, rot[j]);
     er[j] = e.real();
     ei[j] = e.imag();
@@ -160,7 +160,7 @@ void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
   }
   for (auto& m : out) {
     double mr = 0, mi = 0;
-    for (int j = 0; j < 12; ++j) {
+    for (int j = 0; j < nodes; ++j) {
       mr += pr[j];
       mi += pi[j];
       const double tr = pr[j] * er[j] - pi[j] * ei[j];
@@ -173,7 +173,7 @@ void moments_short(const SegmentEnds& s, const End& a, std::span<cplx> out) {
 
 // The far-tail route (see the top of the file): M_1..M_N into out[1..N] (out[0] is left to the
 // closed form). False, with out untouched, where the pieces would not be short.
-bool moments_far_tail(const SegmentEnds& s, double depth, std::span<cplx> out, std::vector<cplx>& scratch) {
+bool moments_far_tail(const SegmentEnds& s, double depth, int nodes, std::span<cplx> out, std::vector<cplx>& scratch) {
   const std::size_t n = out.size() - 1;
   const double step = 2 / s.H;
   const double v_end = s.v_a + std::min(s.dv, depth / s.H);
@@ -192,7 +192,7 @@ bool moments_far_tail(const SegmentEnds& s, double depth, std::span<cplx> out, s
     sub.v_b = v1;
     sub.dv = v1 - v0;
     sub.dtheta = 2 * std::atan2(sub.dv, 1 + v0 * v1);
-    moments_short(sub, end_at(v0), piece);
+    moments_short(sub, end_at(v0), piece, nodes);
     const double weight = std::exp(-2.0 * p);  // e^{-H (v0 - v_a)}
     for (std::size_t k = 1; k <= n; ++k) out[k] += weight * piece[k];
     if (v1 >= v_end) break;
@@ -230,7 +230,7 @@ static_assert(detail::kOlverLevels == sizeof(OlverAdjoint::K) / sizeof(OlverAdjo
 MomentWorkspace::MomentWorkspace() = default;
 MomentWorkspace::~MomentWorkspace() = default;
 MomentWorkspace::MomentWorkspace(const MomentWorkspace& o)
-    : c(o.c), d(o.d), piece(o.piece), sums(o.sums), far_tail_depth(o.far_tail_depth),
+    : c(o.c), d(o.d), piece(o.piece), sums(o.sums), far_tail_depth(o.far_tail_depth), short_nodes(o.short_nodes),
       cache(o.cache ? std::make_unique<MomentCache>(*o.cache) : nullptr) {}
 MomentWorkspace& MomentWorkspace::operator=(const MomentWorkspace& o) {
   if (this != &o) *this = MomentWorkspace(o);
@@ -595,7 +595,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
   if (std::isfinite(s.dv)) {
     const double beta = 0.5 * (static_cast<double>(n) * s.dtheta + s.H * s.dv);
     if (beta <= 2 && s.dv <= 0.1 * std::sqrt(1 + s.v_a * s.v_a)) {
-      moments_short(s, a, out);
+      moments_short(s, a, out, ws.short_nodes);
       return MomentRoute::short_interval;
     }
   }
@@ -633,7 +633,7 @@ MomentRoute moments_impl(const SegmentEnds& s, std::span<cplx> out, MomentWorksp
     return MomentRoute::forward;
   }
 
-  if (s.H < 1 && s.H * s.v_a > kForwardLossLimit && moments_far_tail(s, ws.far_tail_depth, out, ws.piece))
+  if (s.H < 1 && s.H * s.v_a > kForwardLossLimit && moments_far_tail(s, ws.far_tail_depth, ws.short_nodes, out, ws.piece))
     return MomentRoute::short_interval;
 
   if (entry) {

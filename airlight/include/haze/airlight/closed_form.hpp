@@ -15,12 +15,13 @@ namespace haze::airlight {
 // Accuracy (mixed error, conventions §3) is gated by the test suite: ≤ 1e-12 for total order
 // ≤ 12 and ≤ 1e-10 for total order ≤ 32 over the stress tables in tests/airlight/reference.
 //
-// With a tolerance (`closed-form:TOL`, mixed error TOL in [1e-14, 0.1]), two shortcuts with
-// a-priori bounds, each spending at most half of TOL (derivations in closed_form.cpp):
-// prepare() drops the highest trigonometric terms γ_k whose sum of magnitudes is below
-// TOL·1e-3·max|γ|/4, and the far-tail route stops at ln(4.8e3·S/TOL) optical depths (S =
-// Σ_{k≥1}|γ_k| / max|γ|) instead of 46. Without one (tol = 0) nothing is dropped: the
-// values are those of full precision.
+// With a tolerance (`closed-form:TOL`, mixed error TOL in [1e-14, 0.1]), three shortcuts with
+// a-priori bounds (derivations in closed_form.cpp): prepare() drops the highest trigonometric
+// terms γ_k whose sum of magnitudes is below TOL·1e-3·max|γ|/4; the far-tail route stops at
+// ln(4.8e3·S/TOL) optical depths (S = Σ_{k≥1}|γ_k| / max|γ|) instead of 46; the short-interval
+// rule takes the fewest Gauss–Legendre nodes (4..12) its error bound allows. Without one
+// (tol = 0) nothing is dropped: the values are those of full precision. With one,
+// evaluate_batch() runs evaluate() per lane (the kernels have the full-precision rules only).
 class ClosedFormMethod final : public SegmentMethod {
  public:
   explicit ClosedFormMethod(double tol = 0);

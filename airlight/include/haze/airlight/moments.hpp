@@ -64,6 +64,9 @@ struct MomentWorkspace {
   // Optical depth past the segment start at which the far-tail route stops (46: the rest is
   // below e^{-46} = 1e-20 of the start; ClosedFormMethod with a tolerance sets less).
   double far_tail_depth = 46;
+  // Gauss–Legendre nodes of the short-interval rule (12: below 1e-17 relative; ClosedFormMethod
+  // with a tolerance sets fewer, by the bound in closed_form.cpp), 1..12.
+  int short_nodes = 12;
   // trig_moment_sum's cache: the last three H (a ray's three colour channels), valid for the
   // γ of the calls since the last forget_gamma(); created by the first trig_moment_sum.
   std::unique_ptr<MomentCache> cache;
