@@ -74,10 +74,7 @@ const haze::input::FileLoader files = [](const std::string& name, std::string& s
 al::PiecewiseCosine parse_phase(const json& v) {
   auto reader = json_reader();
   // {"power": [...]} of a phase is the polynomial as written (README, "haze airlight").
-  return haze::input::read_phase(reader, haze::input::Value(v), "medium.phase", files,
-                                 haze::input::PowerPhase::as_written)
-      .value()
-      .f;
+  return haze::input::read_phase(reader, haze::input::Value(v), "medium.phase", files).value().f;
 }
 
 al::PiecewiseCosine parse_distribution(const json& v) {

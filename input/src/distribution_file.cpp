@@ -13,10 +13,15 @@ namespace haze::input {
 
 namespace {
 
-// The light's "intensity": {"watt_per_sr": number, "candela": number (optional)}.
+// The light's "intensity": {"watt_per_sr": number, "candela": number (optional)}, or none at all
+// (watt_per_sr stays −1: the scene gives the intensity).
 void read_intensity(const nlohmann::json& j, const std::string& path, DistributionFile& d) {
   const auto i = j.find("intensity");
-  if (i == j.end() || !i->is_object() || !i->contains("watt_per_sr") || !(*i)["watt_per_sr"].is_number())
+  if (i == j.end()) {
+    d.watt_per_sr = -1;
+    return;
+  }
+  if (!i->is_object() || !i->contains("watt_per_sr") || !(*i)["watt_per_sr"].is_number())
     throw ParseError(path, 0, 0, "expected \"intensity\": {\"watt_per_sr\": number} got " +
                                      (i == j.end() ? std::string("none") : "'" + quote_for_message(i->dump()) + "'"));
   d.watt_per_sr = (*i)["watt_per_sr"].get<double>();

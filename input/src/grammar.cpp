@@ -49,17 +49,35 @@ std::optional<DistributionFile> fit_file(Reader& reader, const Value& v, const s
   }
 }
 
-// {legendre = [...]} or {power = [...]} of a phase (legendre: (1/4π) Σ a_n P_n) or a light.
-al::CosinePolynomial series(bool legendre, std::vector<double> c, bool phase, PowerPhase power) {
+// {legendre = [...]} or {power = [...]} of a phase (legendre: (1/4π) Σ a_n P_n; power: Σ p_n μ^n
+// as written) or a light.
+al::CosinePolynomial series(bool legendre, std::vector<double> c, bool phase) {
   if (legendre) return phase ? al::phase::legendre(c) : al::distribution::legendre(c);
-  if (phase && power == PowerPhase::over_4pi)
-    for (double& x : c) x /= 4 * std::numbers::pi;
   return al::CosinePolynomial::from_power(c);
+}
+
+// ∫ Σ p_n μ^n dμ over [c0, c1], from the coefficients (no quadrature).
+double power_integral(const std::vector<double>& p, double c0, double c1) {
+  double sum = 0, a = c0, b = c1;  // a = c0^(n+1), b = c1^(n+1)
+  for (std::size_t n = 0; n < p.size(); ++n, a *= c0, b *= c1) sum += p[n] * (b - a) / static_cast<double>(n + 1);
+  return sum;
+}
+
+// True when 2π ∫ Φ dμ is 4π within 1e-9: coefficients of the former scene meaning.
+bool former_power_meaning(double integral_dmu) {
+  const double solid = 2 * std::numbers::pi * integral_dmu, four_pi = 4 * std::numbers::pi;
+  return std::abs(solid - four_pi) <= 1e-9 * four_pi;
+}
+
+std::string former_power_note(const Reader& reader) {
+  return reader.spell(": ∫Φ dω = 4π, the coefficients of the former scene meaning Φ = (1/4π) Σ p_n μ^n; "
+                      "{power = [...]} is now the polynomial as written, Φ(μ) = Σ p_n μ^n in 1/sr (as in haze "
+                      "airlight): expected coefficients with ∫Φ dω = 1 (divide each by 4π) or {legendre = [...]}");
 }
 
 // [{from = c0, to = c1, legendre = [...]} | {..., power = [...]}, ...]
 std::optional<al::PiecewiseCosine> pieces(Reader& reader, const Value& v, const std::string& path, bool phase,
-                                          PowerPhase power) {
+                                          PowerCheck check) {
   const std::string piece = reader.spell("{from = c0, to = c1, legendre = [...]} or {from = c0, to = c1, power = [...]}");
   if (!v.is_array() || v.size() == 0) {
     reader.fail(v, path, "a non-empty array of pieces " + piece);
@@ -67,7 +85,8 @@ std::optional<al::PiecewiseCosine> pieces(Reader& reader, const Value& v, const 
   }
   static constexpr std::string_view keys[] = {"from", "to", "legendre", "power"};
   std::vector<al::CosinePiece> out;
-  bool ok = true;
+  bool ok = true, all_power = true;
+  double power_dmu = 0;  // ∫ Φ dμ of the power pieces
   for (std::size_t i = 0; i < v.size(); ++i) {
     const Value p = v.at(i);
     const std::string pi = path + "[" + std::to_string(i) + "]";
@@ -95,9 +114,15 @@ std::optional<al::PiecewiseCosine> pieces(Reader& reader, const Value& v, const 
       ok = false;
       continue;
     }
-    out.push_back({*c0, *c1, series(leg.has_value(), std::move(*c), phase, power)});
+    if (leg) all_power = false;
+    else power_dmu += power_integral(*c, std::min(*c0, *c1), std::max(*c0, *c1));
+    out.push_back({*c0, *c1, series(leg.has_value(), std::move(*c), phase)});
   }
   if (!ok) return std::nullopt;
+  if (phase && check == PowerCheck::former_meaning && all_power && former_power_meaning(power_dmu)) {
+    reader.error(v.position(), path + former_power_note(reader));
+    return std::nullopt;
+  }
   return al::PiecewiseCosine::from_pieces(std::move(out));
 }
 
@@ -129,7 +154,7 @@ bool by_name(Reader& reader, const Value& v, const std::string& path, const char
 }
 
 std::optional<Function> phase(Reader& reader, const Value& v, const std::string& path, const FileLoader& files,
-                              PowerPhase power) {
+                              PowerCheck check) {
   static constexpr std::string_view table_keys[] = {"legendre", "power", "hg", "order", "tol", "pieces", "file"};
   const std::string expected = reader.spell(
       "\"isotropic\", \"rayleigh\", \"hazy-mie\", \"murky-mie\", {legendre = [...]}, "
@@ -157,11 +182,14 @@ std::optional<Function> phase(Reader& reader, const Value& v, const std::string&
   } else if (leg || pow) {
     if (auto c = reader.coefficients(leg ? *leg : *pow, r.key_path(used_key))) {
       const std::size_t order = c->size() - 1;
-      out = Function{series(leg.has_value(), std::move(*c), true, power),
-                     std::string(used_key) + " order " + std::to_string(order)};
+      if (pow && check == PowerCheck::former_meaning && former_power_meaning(power_integral(*c, -1, 1)))
+        reader.error(pow->position(), r.key_path("power") + former_power_note(reader));
+      else
+        out = Function{series(leg.has_value(), std::move(*c), true),
+                       std::string(used_key) + " order " + std::to_string(order)};
     }
   } else if (pcs) {
-    if (auto f = pieces(reader, *pcs, r.key_path("pieces"), true, power))
+    if (auto f = pieces(reader, *pcs, r.key_path("pieces"), true, check))
       out = Function{std::move(*f), "pieces " + std::to_string(pcs->size())};
   } else {
     const auto g = reader.number(*hg, r.key_path("hg"), -0.999, 0.999, false, "in [-0.999, 0.999]");
@@ -234,14 +262,14 @@ std::optional<Function> distribution(Reader& reader, const Value& v, const std::
     const char* key = leg ? "legendre" : "power";
     if (auto c = reader.coefficients(leg ? *leg : *pow, r.key_path(key))) {
       const std::size_t order = c->size() - 1;
-      out = Function{series(leg.has_value(), std::move(*c), false, PowerPhase::as_written),
+      out = Function{series(leg.has_value(), std::move(*c), false),
                      std::string(key) + " order " + std::to_string(order)};
     }
   } else if (pcs) {
-    if (auto f = pieces(reader, *pcs, r.key_path("pieces"), false, PowerPhase::as_written))
+    if (auto f = pieces(reader, *pcs, r.key_path("pieces"), false, PowerCheck::none))
       out = Function{std::move(*f), "pieces " + std::to_string(pcs->size())};
   } else if (auto f = fit_file(reader, *file, r.key_path("file"), false, files)) {
-    out = Function{to_piecewise_cosine(*f), "file " + file->string(), f->watt_per_sr};
+    out = Function{to_piecewise_cosine(*f), "file " + file->string(), f->watt_per_sr, f->watt_per_sr < 0};
   }
   r.finish(table_keys, "a distribution table");
   return out;
@@ -250,9 +278,9 @@ std::optional<Function> distribution(Reader& reader, const Value& v, const std::
 }  // namespace
 
 std::optional<Function> read_phase(Reader& reader, const Value& v, const std::string& path, const FileLoader& files,
-                                   PowerPhase power) {
+                                   PowerCheck check) {
   try {
-    return phase(reader, v, path, files, power);
+    return phase(reader, v, path, files, check);
   } catch (const std::invalid_argument& e) {
     reader.error(v.position(), path + ": " + e.what());
     return std::nullopt;

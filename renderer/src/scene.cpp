@@ -229,7 +229,8 @@ class SceneParser {
     if (auto* n = r.take("sigma_a"))
       if (auto c = rgb(*n, "medium.sigma_a")) m.sigma_a = *c;
     if (auto* n = r.take("phase"))
-      if (auto f = input::read_phase(m_reader, input::Value(*n), "medium.phase", m_files)) {
+      if (auto f = input::read_phase(m_reader, input::Value(*n), "medium.phase", m_files,
+                                           input::PowerCheck::former_meaning)) {
         m.phase = std::move(f->f);
         m.phase_name = std::move(f->name);
       }
@@ -256,10 +257,17 @@ class SceneParser {
       if (auto v = direction(*n, r.key_path("axis"))) l.axis = *v;
     if (auto* n = r.take("distribution"))
       if (auto f = input::read_distribution(m_reader, input::Value(*n), r.key_path("distribution"), m_files)) {
+        // A fitted profile carries its intensity; the scene's value, when given, wins. A file
+        // without one needs the scene's.
+        if (!intensity && f->needs_intensity) {
+          m_diag.error(n->source(), r.key_path("distribution") + ": \"" + f->name.substr(5) +
+                                        "\" gives no \"intensity\": {\"watt_per_sr\": ...}; expected intensity = I "
+                                        "(W/sr, a number or [r, g, b]) in this [[light]], or a file with watt_per_sr");
+        } else if (!intensity && f->watt_per_sr >= 0) {
+          l.intensity = {f->watt_per_sr, f->watt_per_sr, f->watt_per_sr};
+        }
         l.distribution = std::move(f->f);
         l.distribution_name = std::move(f->name);
-        // A fitted profile carries its intensity; the scene's value, when given, wins.
-        if (!intensity && f->watt_per_sr >= 0) l.intensity = {f->watt_per_sr, f->watt_per_sr, f->watt_per_sr};
       }
     static constexpr std::string_view keys[] = {"position", "intensity", "axis", "distribution"};
     r.finish(keys, "[[light]]");

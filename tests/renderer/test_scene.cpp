@@ -102,7 +102,11 @@ TEST(Scene, PhaseForms) {
   };
   const double four_pi = 4 * std::numbers::pi;
   EXPECT_NEAR(phase_at("{legendre = [1, 0.9]}", 1), 1.9 / four_pi, 1e-14);
-  EXPECT_NEAR(phase_at("{power = [1, 0, 3]}", 0.5), 1.75 / four_pi, 1e-14);
+  // power is the polynomial as written (as in haze airlight queries): Φ(0.5) = 1 + 3·0.25.
+  EXPECT_NEAR(phase_at("{power = [1, 0, 3]}", 0.5), 1.75, 1e-14);
+  EXPECT_NEAR(phase_at("{power = [0.0795774715459477]}", -0.3), 0.0795774715459477, 1e-16);
+  EXPECT_NEAR(phase_at("{pieces = [{from = -1, to = 0, power = [0.1]}, {from = 0, to = 1, power = [0.05, 0.1]}]}", 0.5),
+              0.1, 1e-15);
   // HG with order 1: (1 + 3g μ)/(4π).
   EXPECT_NEAR(phase_at("{hg = 0.5, order = 1}", 1), 2.5 / four_pi, 1e-14);
   const double exact = haze::airlight::phase::henyey_greenstein_value(0.5, 0.3);
@@ -146,7 +150,53 @@ TEST(Scene, DistributionFromFile) {
                 "\" at line 2, column 24: expected a JSON distribution file got a JSON syntax error\n"
                 "distribution = {file = \"bad.json\"}\n"
                 "                       ^");
+  // A file without "intensity": accepted when the light gives one, refused otherwise.
+  std::ofstream(dir / "bare.json") << R"({"kind": "light_distribution", "legendre_b": [1, 0.25]})";
+  const Scene bare = parse_scene("[[light]]\nintensity = [2, 3, 4]\ndistribution = {file = \"bare.json\"}\n", "s.toml", dir);
+  EXPECT_NEAR(bare.lights[0].distribution(1), 1.25, 1e-15);
+  EXPECT_EQ(bare.lights[0].intensity[2], 4);
+  EXPECT_EQ(error_of("[[light]]\ndistribution = {file = \"bare.json\"}\n", dir),
+            "s.toml:2:16: error: light[0].distribution: \"bare.json\" gives no \"intensity\": {\"watt_per_sr\": "
+            "...}; expected intensity = I (W/sr, a number or [r, g, b]) in this [[light]], or a file with watt_per_sr\n"
+            "distribution = {file = \"bare.json\"}\n"
+            "               ^");
+  // A malformed "intensity" is still an error.
+  std::ofstream(dir / "badi.json") << R"({"kind": "light_distribution", "legendre_b": [1], "intensity": 3})";
+  EXPECT_EQ(error_of("[[light]]\nintensity = 1\ndistribution = {file = \"badi.json\"}\n", dir),
+            "s.toml:3:24: error: light[0].distribution.file: cannot read \"" + (dir / "badi.json").string() +
+                "\": expected \"intensity\": {\"watt_per_sr\": number} got '3'\n"
+                "distribution = {file = \"badi.json\"}\n"
+                "                       ^");
   std::filesystem::remove_all(dir);
+}
+
+// Every distribution form a haze airlight query accepts, inline in a scene, against its
+// definition evaluated by hand.
+TEST(Scene, EveryDistributionFormInline) {
+  auto light_with = [](const std::string& value) {
+    return parse("[[light]]\ndistribution = " + value + "\n").lights.at(0).distribution;
+  };
+  const auto ball = light_with("\"light-ball\"");
+  EXPECT_GT(ball(0.0), 0);
+  const auto spot = light_with("{spot = 4}");
+  EXPECT_NEAR(spot(0.5), 0.0625, 1e-15);
+  EXPECT_NEAR(spot(-0.5), 0.0625, 1e-15);  // ς^n with n even lights both ways
+  // Compact cone: ς^3 on [0.8, 1], zero below (an odd exponent is fine with a cutoff).
+  const auto cone = light_with("{spot = 3, cutoff = 0.8}");
+  EXPECT_NEAR(cone(0.9), 0.729, 1e-14);
+  EXPECT_EQ(cone(0.79), 0);
+  EXPECT_EQ(cone(-0.9), 0);
+  const auto one_sided = light_with("{spot = 2, cutoff = 0}");
+  EXPECT_NEAR(one_sided(0.5), 0.25, 1e-15);
+  EXPECT_EQ(one_sided(-0.5), 0);
+  // D = Σ b_n P_n: 1 + 0.5 P_1 + 0.25 P_2 at ς = 0.6, P_2 = (3·0.36 − 1)/2 = 0.04.
+  EXPECT_NEAR(light_with("{legendre = [1, 0.5, 0.25]}")(0.6), 1 + 0.3 + 0.01, 1e-14);
+  EXPECT_NEAR(light_with("{power = [0.5, 0, 0, 2]}")(0.5), 0.75, 1e-15);
+  // Pieces, legendre and power, zero where no piece covers the cosine.
+  const auto pieces = light_with("{pieces = [{from = -1, to = -0.5, legendre = [1, 1]}, {from = 0.5, to = 1, power = [0, 2]}]}");
+  EXPECT_NEAR(pieces(0.75), 1.5, 1e-15);
+  EXPECT_NEAR(pieces(-0.75), 0.25, 1e-15);
+  EXPECT_EQ(pieces(0.0), 0);
 }
 
 TEST(Scene, MeshFromObjFile) {
@@ -249,6 +299,26 @@ TEST(SceneErrors, MediumValues) {
             "s.toml:2:26: error: key 'order' is not used with legendre; expected one of: legendre\n"
             "phase = {legendre = [1], order = 3}\n"
             "                         ^");
+}
+
+// The former scene meaning of a phase power, (1/4π) Σ p_n μ^n: coefficients of a normalised
+// phase written for it integrate to 4π under today's meaning and are refused with a note.
+TEST(SceneErrors, PhasePowerOfTheFormerMeaning) {
+  const std::string note =
+      ": ∫Φ dω = 4π, the coefficients of the former scene meaning Φ = (1/4π) Σ p_n μ^n; {power = [...]} is "
+      "now the polynomial as written, Φ(μ) = Σ p_n μ^n in 1/sr (as in haze airlight): expected coefficients "
+      "with ∫Φ dω = 1 (divide each by 4π) or {legendre = [...]}\n";
+  // Isotropic, [1]; Rayleigh 3/4 (1 + μ²) in the former meaning, [0.75, 0, 0.75].
+  EXPECT_EQ(error_of("[medium]\nphase = {power = [1]}\n"),
+            "s.toml:2:18: error: medium.phase.power" + note + "phase = {power = [1]}\n                 ^");
+  EXPECT_EQ(error_of("[medium]\nphase = {power = [0.75, 0, 0.75]}\n"),
+            "s.toml:2:18: error: medium.phase.power" + note + "phase = {power = [0.75, 0, 0.75]}\n                 ^");
+  EXPECT_EQ(error_of("[medium]\nphase = {pieces = [{from = -1, to = 0, power = [1]}, {from = 0, to = 1, power = [0, 2]}]}\n"),
+            "s.toml:2:19: error: medium.phase.pieces" + note +
+                "phase = {pieces = [{from = -1, to = 0, power = [1]}, {from = 0, to = 1, power = [0, 2]}]}\n"
+                "                  ^");
+  // Not 4π: accepted, as written (∫ = 2π·2·1.01).
+  EXPECT_NEAR(parse("[medium]\nphase = {power = [1.01]}\n").medium.phase(0.2), 1.01, 1e-15);
 }
 
 TEST(SceneErrors, LightValues) {

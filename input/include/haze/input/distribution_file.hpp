@@ -21,7 +21,7 @@ struct DistributionFile {
     std::vector<double> legendre;
   };
   std::vector<Piece> pieces;
-  double watt_per_sr = 0;
+  double watt_per_sr = 0;  // −1 for a light file without "intensity" (the scene must give it)
   double candela = 0;
 };
 

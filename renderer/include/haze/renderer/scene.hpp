@@ -110,7 +110,8 @@ Scene load_scene(const std::filesystem::path& file);
 //              distribution = "isotropic" | "light-ball" | {spot = n} (ς^n, n even)
 //                           | {legendre = [b0, b1, ...]} | {power = [...]} | {pieces = [...]}
 //                           | {file = "profile.json"} (`haze fit` output: legendre_b, and
-//                             intensity.watt_per_sr as the default intensity)
+//                             intensity.watt_per_sr as the default intensity; a file without
+//                             "intensity" is refused unless the light gives intensity)
 //   [[object]] shape = "plane" | "box" | "sphere" | "mesh", albedo (number or [r, g, b]),
 //              translate [x, y, z], rotate [x, y, z] (degrees about x, then y, then z),
 //              scale (number or [x, y, z]); plane: size [x, z] (in the y = 0 plane, normal +y);
