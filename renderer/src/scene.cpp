@@ -317,12 +317,16 @@ class SceneParser {
         keys.push_back("radius");
         keys.push_back("segments");
         double radius = 1;
-        long long segments = 64;
         if (auto* n = r.take("radius"))
           if (auto v = number(*n, r.key_path("radius"), 0, HUGE_VAL, true, "> 0")) radius = *v;
-        if (auto* n = r.take("segments"))
-          if (auto v = integer(*n, r.key_path("segments"), 3, 4096, "in [3, 4096]")) segments = *v;
-        mesh = detail::sphere_mesh(radius, static_cast<int>(segments));
+        // An exact sphere, or with `segments` the tessellated one (kept for comparisons).
+        if (auto* n = r.take("segments")) {
+          if (auto v = integer(*n, r.key_path("segments"), 3, 4096, "in [3, 4096]"))
+            mesh = detail::sphere_mesh(radius, static_cast<int>(*v));
+        } else {
+          mesh = shadows::TriangleMesh{};
+          mesh->sphere = shadows::Sphere{{0, 0, 0}, {Vec3{1 / radius, 0, 0}, Vec3{0, 1 / radius, 0}, Vec3{0, 0, 1 / radius}}};
+        }
       } else if (o.shape == "mesh") {
         keys.push_back("file");
         const toml::node* file = r.take("file");
@@ -379,13 +383,20 @@ class SceneParser {
     const double cx = std::cos(r.x * k), sx = std::sin(r.x * k);
     const double cy = std::cos(r.y * k), sy = std::sin(r.y * k);
     const double cz = std::cos(r.z * k), sz = std::sin(r.z * k);
-    for (Vec3& p : m.positions) {
-      Vec3 q{p.x * s.x, p.y * s.y, p.z * s.z};
+    const auto rotate = [&](Vec3 q) {
       q = {q.x, cx * q.y - sx * q.z, sx * q.y + cx * q.z};
       q = {cy * q.x + sy * q.z, q.y, -sy * q.x + cy * q.z};
-      q = {cz * q.x - sz * q.y, sz * q.x + cz * q.y, q.z};
-      p = q + t;
+      return Vec3{cz * q.x - sz * q.y, sz * q.x + cz * q.y, q.z};
+    };
+    if (m.sphere) {
+      // x = R·S·u + t for u with |A₀u| = 1, so A = A₀·S⁻¹·Rᵀ: row i is (A₀)_ii / s_i · R e_i
+      // (A₀ = I/radius is diagonal).
+      shadows::Sphere& sp = *m.sphere;
+      const double a[3] = {sp.to_unit[0].x / s.x, sp.to_unit[1].y / s.y, sp.to_unit[2].z / s.z};
+      sp.to_unit = {a[0] * rotate({1, 0, 0}), a[1] * rotate({0, 1, 0}), a[2] * rotate({0, 0, 1})};
+      sp.centre = rotate(sp.centre) + t;
     }
+    for (Vec3& p : m.positions) p = rotate(Vec3{p.x * s.x, p.y * s.y, p.z * s.z}) + t;
     // A mirroring scale flips the winding; restore outward orientation.
     if (s.x * s.y * s.z < 0)
       for (auto& tri : m.triangles) std::swap(tri[1], tri[2]);

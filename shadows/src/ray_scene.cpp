@@ -65,11 +65,64 @@ void set_lane(RTCRay16& r, int i, Vec3 origin, Vec3 dir, float t_near, float t_f
 
 }  // namespace
 
+bool Sphere::roots(const Vec3& origin, const Vec3& dir, double& t0, double& t1) const {
+  // |o' + t d'|² = 1 with o' = A(o − c), d' = A d: a t² + 2 b t + c = 0.
+  const Vec3 o = local(origin - centre), d = local(dir);
+  const double a = dot(d, d), b = dot(o, d), c = dot(o, o) - 1;
+  const double disc = b * b - a * c;
+  if (!(a > 0) || !(disc >= 0)) return false;
+  // The root without cancellation first, the other from the product of the roots, c/a.
+  const double q = -(b + std::copysign(std::sqrt(disc), b));
+  if (q == 0) {
+    t0 = t1 = 0;
+    return true;
+  }
+  t0 = q / a;
+  t1 = c / q;
+  if (t0 > t1) std::swap(t0, t1);
+  return true;
+}
+
+double Sphere::first_hit(const Vec3& origin, const Vec3& dir, double t_min, double t_max) const {
+  double t0, t1;
+  if (!roots(origin, dir, t0, t1)) return std::numeric_limits<double>::infinity();
+  if (t0 > t_min && t0 < t_max) return t0;
+  if (t1 > t_min && t1 < t_max) return t1;
+  return std::numeric_limits<double>::infinity();
+}
+
 struct RayScene::Impl {
   ErrorState errors;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::size_t triangles = 0;
+  // The exact spheres and their object indices, tested outside Embree.
+  std::vector<std::pair<std::uint32_t, Sphere>> spheres;
+
+  // The nearest sphere hit in (t_min, t_max): its t (+∞ for none) and object index.
+  double nearest_sphere(const Ray& ray, double t_min, double t_max, std::uint32_t& object) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [id, sphere] : spheres) {
+      const double t = sphere.first_hit(ray.origin, ray.dir, t_min, std::min(t_max, best));
+      if (t < best) best = t, object = id;
+    }
+    return best;
+  }
+  bool sphere_blocks(const Ray& ray, double t_min, double t_max) const {
+    for (const auto& entry : spheres)
+      if (std::isfinite(entry.second.first_hit(ray.origin, ray.dir, t_min, t_max))) return true;
+    return false;
+  }
+  // The hit of the sphere `object` at t on the ray: the exact outward normal.
+  Hit sphere_hit(const Ray& ray, double t, std::uint32_t object) const {
+    Hit hit;
+    hit.t = t;
+    hit.object = object;
+    for (const auto& [id, sphere] : spheres)
+      if (id == object)
+        hit.normal = haze::normalized(sphere.world_normal(sphere.local(ray.origin + t * ray.dir - sphere.centre)));
+    return hit;
+  }
 
   void check(const char* what) {
     std::lock_guard lock(errors.mutex);
@@ -90,6 +143,10 @@ struct RayScene::Impl {
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
     for (std::size_t m = 0; m < meshes.size(); ++m) {
       const TriangleMesh& mesh = meshes[m];
+      if (mesh.sphere) {
+        spheres.emplace_back(static_cast<std::uint32_t>(m), *mesh.sphere);
+        continue;
+      }
       RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
       auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
           geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
@@ -133,17 +190,21 @@ RayScene::RayScene(RayScene&&) noexcept = default;
 RayScene& RayScene::operator=(RayScene&&) noexcept = default;
 
 std::size_t RayScene::triangle_count() const { return m_impl->triangles; }
+std::size_t RayScene::sphere_count() const { return m_impl->spheres.size(); }
 
 Hit RayScene::intersect(const Ray& ray, double t_min, double t_max) const {
+  std::uint32_t sphere = Hit::no_object;
+  const double t_sphere = m_impl->nearest_sphere(ray, t_min, t_max, sphere);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh{};
-  rh.ray = single_ray(ray, t_min, t_max);
+  rh.ray = single_ray(ray, t_min, std::min(t_max, t_sphere));
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(m_impl->scene, &context, &rh);
   Hit hit;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+    return std::isfinite(t_sphere) ? m_impl->sphere_hit(ray, t_sphere, sphere) : hit;
   hit.t = rh.ray.tfar;
   hit.object = rh.hit.geomID;
   hit.normal = haze::normalized(Vec3{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
@@ -151,6 +212,7 @@ Hit RayScene::intersect(const Ray& ray, double t_min, double t_max) const {
 }
 
 bool RayScene::occluded(const Ray& ray, double t_min, double t_max) const {
+  if (m_impl->sphere_blocks(ray, t_min, t_max)) return true;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay r = single_ray(ray, t_min, t_max);
@@ -173,15 +235,17 @@ void RayScene::occluded_packet(Vec3 origin, const Vec3* dirs, const double* t_fa
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   RTCRay16 r;
   alignas(64) int valid[16];
+  bool by_sphere[16] = {};
   for (int i = 0; i < 16; ++i) {
     const bool on = i < n;
     const bool clear = on && t_far[i] > t_near;
-    valid[i] = clear ? -1 : 0;
+    by_sphere[i] = clear && m_impl->sphere_blocks(Ray{origin, dirs[i]}, t_near, t_far[i]);
+    valid[i] = clear && !by_sphere[i] ? -1 : 0;
     set_lane(r, i, origin, on ? dirs[i] : Vec3{0, 0, 1}, static_cast<float>(t_near),
              clear ? to_float_far(t_far[i]) : 0.f);
   }
   rtcOccluded16(valid, m_impl->scene, &context, &r);
-  for (int i = 0; i < n; ++i) blocked[i] = valid[i] != 0 && r.tfar[i] < 0;
+  for (int i = 0; i < n; ++i) blocked[i] = by_sphere[i] || (valid[i] != 0 && r.tfar[i] < 0);
 }
 
 namespace {
@@ -248,11 +312,15 @@ void RayScene::intersect_packet(const Ray* rays, int n, Hit* hits) const {
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   RTCRayHit16 rh;
   alignas(64) int valid[16];
+  double t_sphere[16];
+  std::uint32_t sphere[16];
   for (int i = 0; i < 16; ++i) {
     const bool on = i < n;
     valid[i] = on ? -1 : 0;
     const Ray& r = rays[on ? i : 0];
-    set_lane(rh.ray, i, r.origin, r.dir, 0.f, std::numeric_limits<float>::infinity());
+    t_sphere[i] = on ? m_impl->nearest_sphere(r, 0, std::numeric_limits<double>::infinity(), sphere[i])
+                     : std::numeric_limits<double>::infinity();
+    set_lane(rh.ray, i, r.origin, r.dir, 0.f, to_float_far(t_sphere[i]));
     rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
@@ -263,6 +331,8 @@ void RayScene::intersect_packet(const Ray* rays, int n, Hit* hits) const {
       hit.t = rh.ray.tfar[i];
       hit.object = rh.hit.geomID[i];
       hit.normal = haze::normalized(Vec3{rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]});
+    } else if (std::isfinite(t_sphere[i])) {
+      hit = m_impl->sphere_hit(rays[i], t_sphere[i], sphere[i]);
     }
     hits[i] = hit;
   }

@@ -70,6 +70,11 @@ ShadowVolumes::ShadowVolumes(const RayScene& scene, std::span<const TriangleMesh
   index_of.reserve(3 * total);
   triangles.reserve(total);
   for (const auto& m : meshes) {
+    if (m.sphere) {
+      const Vec3 apex = m.sphere->local(light - m.sphere->centre);
+      const double d2 = dot(apex, apex);
+      if (d2 > 1) m_cones.push_back({*m.sphere, apex, (-1.0 / std::sqrt(d2)) * apex, 1 - 1 / d2});
+    }
     std::vector<std::uint32_t> welded(m.positions.size());
     for (std::size_t i = 0; i < m.positions.size(); ++i) {
       const auto [it, fresh] =
@@ -232,9 +237,40 @@ void ShadowVolumes::boundaries(const Ray& ray, double t_max,
     if (std::abs(along) > degenerate * length(e.normal)) t = dot(e.a - ray.origin, e.normal) / along;
     if (t > 0 && t < t_max) bounds.push_back(t);
   }
+  cone_crossings(ray, t_max, bounds);
   std::sort(bounds.begin() + 1, bounds.end());
   bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
   bounds.push_back(t_max);
+}
+
+void ShadowVolumes::cone_crossings(const Ray& ray, double t_max, std::vector<double>& bounds) const {
+  for (const Cone& k : m_cones) {
+    // p(t) = p + t·v from the apex, in the unit sphere's coordinates; on the cone
+    // (p(t)·a)² = cos²α |p(t)|²: qa t² + 2 qb t + qc = 0, on the forward nappe where p(t)·a > 0.
+    const Vec3 p = k.sphere.local(ray.origin - k.sphere.centre) - k.apex, v = k.sphere.local(ray.dir);
+    const double pa = dot(p, k.axis), va = dot(v, k.axis);
+    const double qa = va * va - k.cos2 * dot(v, v), qb = pa * va - k.cos2 * dot(p, v),
+                 qc = pa * pa - k.cos2 * dot(p, p);
+    double roots[2];
+    int count = 0;
+    const double disc = qb * qb - qa * qc;
+    if (std::abs(qa) <= degenerate * (va * va + k.cos2 * dot(v, v))) {
+      // The ray parallel to a generator: one crossing, 2 qb t + qc = 0.
+      if (qb != 0) roots[count++] = -qc / (2 * qb);
+    } else if (disc >= 0) {
+      const double q = -(qb + std::copysign(std::sqrt(disc), qb));
+      if (q != 0) {
+        roots[count++] = q / qa;
+        roots[count++] = qc / q;
+      } else {
+        roots[count++] = 0;
+      }
+    }
+    for (int i = 0; i < count; ++i) {
+      const double t = roots[i];
+      if (t > 0 && t < t_max && pa + t * va > 0) bounds.push_back(t);
+    }
+  }
 }
 
 void ShadowVolumes::probe(const Ray& ray, double t0, double t1, Vec3& dir, double& t_far) const {

@@ -65,7 +65,8 @@ struct PointLight {
   std::string distribution_name = "isotropic";
 };
 
-// A triangulated object in world space with a Lambertian albedo per channel.
+// An object in world space (triangles, or an exact sphere: mesh.sphere) with a Lambertian
+// albedo per channel.
 struct Object {
   std::string shape;  // "plane", "box", "sphere", "mesh"
   shadows::TriangleMesh mesh;
@@ -115,7 +116,8 @@ Scene load_scene(const std::filesystem::path& file);
 //   [[object]] shape = "plane" | "box" | "sphere" | "mesh", albedo (number or [r, g, b]),
 //              translate [x, y, z], rotate [x, y, z] (degrees about x, then y, then z),
 //              scale (number or [x, y, z]); plane: size [x, z] (in the y = 0 plane, normal +y);
-//              box: size (number or [x, y, z], centred); sphere: radius, segments;
+//              box: size (number or [x, y, z], centred); sphere: radius (exact, an ellipsoid
+//              under a non-uniform scale), or with segments = N the tessellated sphere;
 //              mesh: file (OBJ, PLY, OFF, STL; polygons are fan-triangulated)
 // Scale applies first, then rotation, then translation.
 Scene parse_scene(std::string_view text, const std::string& source_name,

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -22,10 +23,27 @@ struct Ray {
   Vec3 dir;
 };
 
-// An indexed triangle mesh in world space (scene units).
+// An exact sphere under an affine map (an ellipsoid when the scale is not uniform): the points x
+// with |A·(x − centre)| = 1, A = `to_unit` (its rows), an invertible 3×3 matrix. A sphere of
+// radius r is A = I/r. Intersected analytically in double precision, outward normal Aᵀ·A·(x − c).
+struct Sphere {
+  Vec3 centre;
+  std::array<Vec3, 3> to_unit{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
+  // A·v, and Aᵀ·u.
+  Vec3 local(Vec3 v) const { return {dot(to_unit[0], v), dot(to_unit[1], v), dot(to_unit[2], v)}; }
+  Vec3 world_normal(Vec3 u) const { return u.x * to_unit[0] + u.y * to_unit[1] + u.z * to_unit[2]; }
+  // The roots t0 ≤ t1 of |A(o + t·d − c)| = 1 for a ray; false when the line misses.
+  bool roots(const Vec3& origin, const Vec3& dir, double& t0, double& t1) const;
+  // The smallest root in (t_min, t_max), or +∞.
+  double first_hit(const Vec3& origin, const Vec3& dir, double t_min, double t_max) const;
+};
+
+// An indexed triangle mesh in world space (scene units), or an exact sphere: when `sphere` is
+// set, the object is that sphere and has no positions or triangles.
 struct TriangleMesh {
   std::vector<Vec3> positions;
   std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::optional<Sphere> sphere;
 };
 
 // The closest intersection of a ray. object is the index of the mesh in the list given to
@@ -38,6 +56,9 @@ struct Hit {
   bool hit() const { return object != no_object; }
 };
 
+// Spheres (TriangleMesh::sphere) are not given to Embree: every query tests each of them
+// analytically in double precision (cost linear in their number; meant for a few spheres), and
+// all_crossings() does not report them (side-quad scenes have none).
 class RayScene {
  public:
   // An empty scene: every ray escapes.
@@ -50,7 +71,7 @@ class RayScene {
   RayScene(RayScene&&) noexcept;
   RayScene& operator=(RayScene&&) noexcept;
 
-  // Closest hit with t in (t_min, t_max).
+  // Closest hit with t in (t_min, t_max). A sphere's t and normal are exact in double precision.
   Hit intersect(const Ray& ray, double t_min = 0,
                 double t_max = std::numeric_limits<double>::infinity()) const;
   // True if any triangle is hit with t in (t_min, t_max).
@@ -103,8 +124,10 @@ class RayScene {
   // with t_min 0 and t_max +∞, for i < n.
   void intersect_packet(const Ray* rays, int n, Hit* hits) const;
 
-  // Number of triangles in the scene.
+  // Number of triangles in the scene (spheres have none).
   std::size_t triangle_count() const;
+  // Number of exact spheres.
+  std::size_t sphere_count() const;
 
  private:
   struct Impl;

@@ -28,6 +28,16 @@
 // shell, out to twice the scene's radius, in its own Embree scene); crossings
 // farther than that are not resolved (for σt = 0 their share of the integral is below 1e-12).
 // Building is O(T) in the triangle count T (hashing), one Embree scene per light.
+//
+// Exact spheres (TriangleMesh::sphere, ellipsoids under their affine map) have no side quads:
+// the shadow of a sphere seen from a point light outside it is bounded by its tangent cone
+// (apex at the light, axis through the centre, half-angle asin(r/|c − light|); an affine image
+// of it for an ellipsoid, computed in the unit sphere's coordinates, where the ray keeps its
+// parameter t). The ray's crossings with the cone's forward nappe, the roots of a quadratic in
+// t, are added to the boundaries in double precision; crossings between the light and the
+// tangent circle, where the cone bounds no shadow, only split a piece in two with the same
+// visibility. A light inside or on a sphere adds no boundary (all outside is in its shadow,
+// which the shadow rays find). Cost: linear in the number of spheres per ray.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -49,6 +59,8 @@ class ShadowVolumes {
   Vec3 light() const { return m_light; }
   // Number of silhouette edges (side quads).
   std::size_t silhouette_edges() const { return m_edges.size(); }
+  // Number of sphere shadow cones (spheres the light is outside of).
+  std::size_t shadow_cones() const { return m_cones.size(); }
   // Replaces `out` with the lit intervals of [0, t_max] of the ray (|dir| = 1; t_max may be
   // +∞). `scratch` is reused between calls. Thread-safe.
   void lit_intervals(const Ray& ray, double t_max, std::vector<Interval>& out,
@@ -85,9 +97,19 @@ class ShadowVolumes {
     Vec3 a, b;       // the edge's end points (double precision, as in the mesh)
     Vec3 normal;     // (a - light) × (b - light): the plane through the light and the edge
   };
+  // The tangent cone of an exact sphere, in the sphere's unit coordinates (A = to_unit).
+  struct Cone {
+    Sphere sphere;
+    Vec3 apex;     // the light, A(light − c)
+    Vec3 axis;     // unit, from the apex towards the centre: −apex/|apex|
+    double cos2;   // cos² of the half-angle: 1 − 1/|apex|²
+  };
+  // Appends to `bounds` the ray's crossings with the cones in (0, t_max).
+  void cone_crossings(const Ray& ray, double t_max, std::vector<double>& bounds) const;
   const RayScene& m_scene;
   Vec3 m_light;
   std::vector<Edge> m_edges;
+  std::vector<Cone> m_cones;
   // The side quads, enumerable: the first shell (triangle i ↦ edge i/2), and the far shells
   // (triangle i ↦ edge i/16), traced only where the segment is farther from the light than
   // m_inner_radius, so that rays inside the scene skip their huge triangles.
