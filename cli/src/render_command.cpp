@@ -267,7 +267,7 @@ haze::cli::Registration reg{
                      "rays per ray and light, refined by bisection) or none")
           ->capture_default_str();
       sub.add_option("--spp", o->spp,
-                     "Camera rays per pixel: stratified sub-pixel positions (jittered for mc)")
+                     "Camera rays per pixel: an m x m grid for N = m*m, a rank-1 lattice otherwise (jittered for mc)")
           ->check(CLI::Range(1, 1 << 20))
           ->capture_default_str();
       sub.add_option("--seed", o->seed, "Monte Carlo seed (mc)")->capture_default_str();

@@ -15,6 +15,7 @@
 #include "haze/renderer/methods.hpp"
 #include "haze/renderer/partial.hpp"
 #include "haze/renderer/render.hpp"
+#include "haze/renderer/subpixel.hpp"
 #include "trace_state.hpp"
 
 namespace haze::renderer {
@@ -39,14 +40,6 @@ std::uint64_t splitmix64(std::uint64_t x) {
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
-}
-
-// The strata grid for n sub-pixel samples: gx columns, n/gx rows, gx the largest divisor
-// of n not above √n (a square grid when n is a square, 1×n strips when n is prime).
-int strata_columns(int n) {
-  int gx = static_cast<int>(std::sqrt(static_cast<double>(n)));
-  while (gx > 1 && n % gx != 0) --gx;
-  return std::max(gx, 1);
 }
 
 // The colour channels a light lights in the medium (σs > 0 and I > 0), grouped by their σt:
@@ -403,7 +396,7 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
   if (options.resume) adopt_finished_tiles(*options.resume, f);
   const auto cancelled = [&] { return options.cancel && options.cancel->load(std::memory_order_relaxed); };
   const int spp = options.spp;
-  const int gx = strata_columns(spp), gy = spp / gx;
+  const SubpixelPattern pattern(spp);
   std::mutex progress_mutex;
   int done = static_cast<int>(std::count(f.tile_done.begin(), f.tile_done.end(), 1));
 
@@ -482,9 +475,8 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
         shadows::Ray rays[block * block];
         RaySample samples[block * block];
         for (int k = 0; k < spp; ++k) {
-          const int ix = k % gx, iy = k / gx;
-          for (int r = 0; r < n; ++r)
-            rays[r] = integrator.camera_ray(px_of[r] + (ix + 0.5) / gx, py_of[r] + (iy + 0.5) / gy);
+          const auto [sx, sy] = pattern.point(k);
+          for (int r = 0; r < n; ++r) rays[r] = integrator.camera_ray(px_of[r] + sx, py_of[r] + sy);
           integrator.trace_packet(rays, n, state, samples);
           for (int r = 0; r < n; ++r) {
             acc[r].add(samples[r]);
@@ -514,9 +506,9 @@ Frame render(const Integrator& integrator, const RenderOptions& options) {
                                                                  static_cast<std::uint32_t>(px))));
         PixelSum acc;
         for (int k = 0; k < spp; ++k) {
-          const int ix = k % gx, iy = k / gx;
           const double jx = uniform(rng), jy = uniform(rng);
-          acc.add(integrator.trace_mc(integrator.camera_ray(px + (ix + jx) / gx, py + (iy + jy) / gy), rng));
+          const auto [sx, sy] = pattern.jittered(k, jx, jy);
+          acc.add(integrator.trace_mc(integrator.camera_ray(px + sx, py + sy), rng));
         }
         write_pixel(px, py, acc, nullptr);  // no per-light channels for mc
       }
