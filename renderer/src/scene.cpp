@@ -405,20 +405,52 @@ class SceneParser {
 
 }  // namespace
 
-Scene parse_scene(std::string_view text, const std::string& source_name,
-                  const std::filesystem::path& base_dir) {
+namespace {
+
+// parse_scene, and for a scene file to render (load_scene) the checks that it says something:
+// TOML, not empty, with a light. A file not named .toml is named as such in those messages.
+Scene parse_scene_text(std::string_view text, const std::string& source_name,
+                       const std::filesystem::path& base_dir, bool to_render) {
   Diagnostics diag(text, source_name);
+  const bool toml_name = std::filesystem::path(source_name).extension() == ".toml";
+  const std::string not_toml_note =
+      to_render && !toml_name ? " (" + std::filesystem::path(source_name).filename().string() +
+                                    " is not named .toml; haze reads TOML scene files)"
+                              : "";
   toml::table root;
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    diag.error(e.source(), "invalid TOML: " + std::string(e.description()));
+    if (to_render && !toml_name)
+      diag.error(e.source(), "not a TOML file (invalid TOML: " + std::string(e.description()) +
+                                 "); expected a TOML scene file (the README's \"Scene files\")");
+    else
+      diag.error(e.source(), "invalid TOML: " + std::string(e.description()));
     throw SceneError(diag.report());
   }
   SceneParser parser(diag, base_dir);
   Scene scene = parser.parse(root, source_name);
   if (diag.any()) throw SceneError(diag.report());
+  if (to_render && (root.empty() || scene.lights.empty())) {
+    // Where a [[light]] would go: the line after the last.
+    std::uint32_t lines = 0;
+    for (char c : text) lines += c == '\n';
+    if (!text.empty() && text.back() != '\n') ++lines;
+    if (root.empty())
+      diag.error(input::SourcePosition{1, 1}, "the scene file is empty; expected a TOML scene with at least one [[light]]" + not_toml_note);
+    else
+      diag.error(input::SourcePosition{lines + 1, 1}, "the scene has no [[light]]; expected at least one [[light]] table (without a "
+                                 "light every pixel is the background)" + not_toml_note);
+    throw SceneError(diag.report());
+  }
   return scene;
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view text, const std::string& source_name,
+                  const std::filesystem::path& base_dir) {
+  return parse_scene_text(text, source_name, base_dir, false);
 }
 
 Scene load_scene(const std::filesystem::path& file) {
@@ -436,7 +468,7 @@ Scene load_scene(const std::filesystem::path& file) {
       throw SceneError(file.string() + ": error: the scene file is not a regular file");
     throw SceneError(file.string() + ": error: cannot open the scene file");
   }
-  return parse_scene(text, file.string(), file.parent_path());
+  return parse_scene_text(text, file.string(), file.parent_path(), true);
 }
 
 std::vector<shadows::TriangleMesh> scene_meshes(const Scene& scene) {

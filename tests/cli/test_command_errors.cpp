@@ -195,3 +195,28 @@ TEST(BenchErrors, MissingOrMalformedScenesBadOptionsAndUnwritableCsv) {
 }
 
 }  // namespace
+
+namespace {
+
+// haze render refuses a scene that would render black for want of content, writing nothing.
+TEST(RenderErrors, EmptyLightlessAndNotTomlScenesAreRefused) {
+  const fs::path d = fresh_dir("haze_test_render_empty");
+  std::ofstream(d / "e.json") << "";
+  std::ofstream(d / "dark.toml") << "[camera]\nresolution = [4, 2]\n";
+  std::ofstream(d / "j.json") << "{\"camera\": {}}\n";
+  RunResult r = run(d, "render e.json -q -o e.exr");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(contains(r.err, "e.json:1:1: error: the scene file is empty; expected a TOML scene with at least one "
+                              "[[light]] (e.json is not named .toml; haze reads TOML scene files)"))
+      << r.err;
+  r = run(d, "render dark.toml -q -o dark.exr");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(contains(r.err, "dark.toml:3:1: error: the scene has no [[light]]")) << r.err;
+  r = run(d, "render j.json -q -o j.exr");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(contains(r.err, "j.json:1:1: error: not a TOML file (invalid TOML:")) << r.err;
+  for (const char* f : {"e.exr", "dark.exr", "j.exr"}) EXPECT_FALSE(fs::exists(d / f)) << f;
+  fs::remove_all(d);
+}
+
+}  // namespace

@@ -348,6 +348,55 @@ TEST(SceneErrors, ObjectValues) {
             "        ^");
 }
 
+// The text of the SceneError load_scene throws for a file holding `text` ("" if none).
+std::string load_error(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "haze_test_scene_load";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  std::string out;
+  try {
+    haze::renderer::load_scene(dir / name);
+  } catch (const SceneError& e) {
+    out = e.what();
+  }
+  std::filesystem::remove_all(dir);
+  const std::string prefix = (dir / name).string();
+  if (out.compare(0, prefix.size(), prefix) == 0) out = name + out.substr(prefix.size());
+  return out;
+}
+
+// A scene file to render must say something: not empty, with a light, in TOML.
+TEST(SceneErrors, EmptyLightlessAndNotToml) {
+  EXPECT_EQ(load_error("e.toml", ""),
+            "e.toml:1:1: error: the scene file is empty; expected a TOML scene with at least one [[light]]\n"
+            "\n"
+            "^");
+  EXPECT_EQ(load_error("e.toml", "# only a comment\n\n"),
+            "e.toml:1:1: error: the scene file is empty; expected a TOML scene with at least one [[light]]\n"
+            "# only a comment\n"
+            "^");
+  EXPECT_EQ(load_error("dark.toml", "[camera]\nvfov = 30\n[[object]]\nshape = \"box\"\n"),
+            "dark.toml:5:1: error: the scene has no [[light]]; expected at least one [[light]] table (without a light "
+            "every pixel is the background)\n"
+            "\n"
+            "^");
+  EXPECT_EQ(load_error("e.json", ""),
+            "e.json:1:1: error: the scene file is empty; expected a TOML scene with at least one [[light]] (e.json is "
+            "not named .toml; haze reads TOML scene files)\n"
+            "\n"
+            "^");
+  EXPECT_EQ(load_error("s.json", "{\"camera\": {\"vfov\": 30}}\n"),
+            "s.json:1:1: error: not a TOML file (invalid TOML: Error while parsing root table: expected keys, "
+            "tables, whitespace or comments, saw '{'); expected a TOML scene file "
+            "(the README's \"Scene files\")\n"
+            "{\"camera\": {\"vfov\": 30}}\n"
+            "^");
+  // A .toml file with a syntax error keeps its message; parse_scene accepts a lightless scene.
+  EXPECT_EQ(load_error("bad.toml", "[[light]\n").substr(0, 30), "bad.toml:1:9: error: invalid T");
+  EXPECT_EQ(load_error("ok.toml", "[[light]]\n"), "");
+  EXPECT_EQ(error_of(""), "");
+}
+
 TEST(SceneErrors, MissingFile) {
   try {
     haze::renderer::load_scene("/nonexistent/x.toml");

@@ -91,11 +91,14 @@ class SceneError : public std::runtime_error {
   explicit SceneError(const std::string& text) : std::runtime_error(text) {}
 };
 
-// Reads a scene file. Relative paths inside it (meshes, distribution files) are relative to
-// the file's directory. Throws SceneError.
+// Reads a scene file to render. Relative paths inside it (meshes, distribution files) are
+// relative to the file's directory. Throws SceneError, also for a file that is empty (nothing
+// but blanks and comments) or has no [[light]] (it would render the background alone); a file
+// not named .toml that is not TOML is called so.
 Scene load_scene(const std::filesystem::path& file);
 
 // Parses scene text. `source_name` is used in messages; `base_dir` resolves relative paths.
+// Unlike load_scene, accepts a scene without lights (tests build scenes piece by piece).
 //
 // Tables and keys (all optional; a scene names only what it uses):
 //   [camera]   position, look_at, up ([x, y, z]), vfov (degrees), resolution ([w, h])
