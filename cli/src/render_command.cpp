@@ -164,7 +164,7 @@ int run(Options o) {
   }
   std::string key;
   try {
-    key = hr::render_key(o.scene, o.method, o.shadows, o.spp, o.seed);
+    key = hr::render_key(o.scene, o.method, o.shadows, o.spp, o.seed, scene.inputs);
   } catch (const std::runtime_error& e) {
     std::fprintf(stderr, "haze render: error: %s\n", e.what());
     return haze::cli::exit_failure;
@@ -175,6 +175,13 @@ int run(Options o) {
       partial = hr::read_partial(o.resume);
     } catch (const std::runtime_error& e) {
       std::fprintf(stderr, "haze render: error: %s\n", e.what());
+      return haze::cli::exit_failure;
+    }
+    if (const std::string file = hr::resume_key_file_difference(partial.resume_key, key); !file.empty()) {
+      std::fprintf(stderr,
+                   "haze render: error: cannot resume from %s: %s (a file the scene reads); the result would "
+                   "mix two scenes (render again without --resume, or restore the file)\n",
+                   o.resume.c_str(), file.c_str());
       return haze::cli::exit_failure;
     }
     if (partial.resume_key != key) {

@@ -1,7 +1,8 @@
 // Partial renders: writing a cancelled frame with its tile marks, reading it back, resuming.
 #include "haze/renderer/partial.hpp"
-#include "haze/images/plugin.hpp"
 
+#include "haze/images/plugin.hpp"
+#include "haze/input/files.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -45,19 +46,49 @@ std::filesystem::path partial_path(const std::filesystem::path& output) {
 }
 
 std::string render_key(const std::filesystem::path& scene_file, const std::string& method,
-                       const std::string& shadows, int spp, std::uint64_t seed) {
-  std::ifstream in(scene_file, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + scene_file.string());
-  // FNV-1a, 64 bit.
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) {
-    hash ^= static_cast<unsigned char>(*it);
-    hash *= 0x100000001b3ull;
+                       const std::string& shadows, int spp, std::uint64_t seed,
+                       std::span<const SceneInput> inputs) {
+  std::uint64_t hash = 0;
+  try {
+    hash = input::hash_file(scene_file);
+  } catch (const std::runtime_error&) {
+    throw std::runtime_error("cannot read " + scene_file.string());
   }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
-  return "scene " + std::string(hex) + " method " + method + " shadows " + shadows + " spp " +
-         std::to_string(spp) + " seed " + std::to_string(seed);
+  std::string key = "scene " + input::hex64(hash) + " method " + method + " shadows " + shadows + " spp " +
+                    std::to_string(spp) + " seed " + std::to_string(seed);
+  for (const SceneInput& i : inputs) key += " file " + i.name + " " + input::hex64(i.hash);
+  return key;
+}
+
+namespace {
+// The " file NAME HASH" entries of a key, as (NAME, HASH).
+std::vector<std::pair<std::string, std::string>> key_files(const std::string& key) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const std::string tag = " file ";
+  std::size_t at = key.find(tag);
+  while (at != std::string::npos) {
+    const std::size_t next = key.find(tag, at + tag.size());
+    const std::string entry = key.substr(at + tag.size(), next == std::string::npos ? std::string::npos
+                                                                                    : next - at - tag.size());
+    const std::size_t space = entry.rfind(' ');
+    if (space != std::string::npos) out.emplace_back(entry.substr(0, space), entry.substr(space + 1));
+    at = next;
+  }
+  return out;
+}
+}  // namespace
+
+std::string resume_key_file_difference(const std::string& was, const std::string& now) {
+  const auto a = key_files(was), b = key_files(now);
+  for (const auto& [name, hash] : b) {
+    const auto it = std::find_if(a.begin(), a.end(), [&](const auto& e) { return e.first == name; });
+    if (it == a.end()) return name + " is read now and was not then";
+    if (it->second != hash) return name + " changed since the interrupted render";
+  }
+  for (const auto& [name, hash] : a)
+    if (std::none_of(b.begin(), b.end(), [&](const auto& e) { return e.first == name; }))
+      return name + " was read then and is not now";
+  return "";
 }
 
 void write_partial(const std::filesystem::path& file, const Frame& frame, const RenderMetadata& metadata,

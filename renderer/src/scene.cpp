@@ -67,6 +67,7 @@ class SceneParser {
   Scene parse(const toml::table& root, const std::string& source) {
     Scene scene;
     scene.source = source;
+    m_inputs = &scene.inputs;
     TableReader top(m_reader, root, "");
     if (auto* n = top.take("camera")) {
       if (auto* t = table_of(*n, "camera")) camera(*t, scene.camera);
@@ -97,6 +98,13 @@ class SceneParser {
   input::Reader m_reader;
   std::filesystem::path m_base;
   std::size_t m_triangles = 0;   // triangles of the objects read so far
+  std::vector<SceneInput>* m_inputs = nullptr;  // the scene's record of the files it read
+
+  void record_input(const std::string& name, std::uint64_t hash) {
+    for (const SceneInput& i : *m_inputs)
+      if (i.name == name) return;
+    m_inputs->push_back({name, hash});
+  }
 
   void fail(const toml::node& n, const std::string& path, const std::string& expected) {
     m_reader.fail(input::Value(n), path, expected);
@@ -242,7 +250,9 @@ class SceneParser {
   const input::FileLoader m_files = [this](const std::string& name, std::string& shown) {
     const std::filesystem::path file = m_base / name;
     shown = file.string();
-    return input::read_file_limited(file, max_scene_file_bytes);
+    std::string text = input::read_file_limited(file, max_scene_file_bytes);
+    record_input(name, input::fnv1a(text));
+    return text;
   };
 
   PointLight light(const toml::table& t, const std::string& path) {
@@ -337,6 +347,7 @@ class SceneParser {
         } else {
           try {
             mesh = detail::read_mesh_file(m_base / file->as_string()->get());
+            record_input(file->as_string()->get(), input::hash_file(m_base / file->as_string()->get()));
           } catch (const std::exception& e) {
             m_diag.error(file->source(), r.key_path("file") + ": " + e.what());
           }

@@ -275,4 +275,42 @@ TEST(Interrupt, ResumeWithOtherOptionsIsRefused) {
   fs::remove_all(d);
 }
 
+// A resume after a file the scene reads has changed (here its mesh) is refused, naming the file:
+// the finished tiles show the old mesh, the rest would show the new one.
+TEST(Interrupt, ResumeAfterAMeshChangedIsRefused) {
+  const fs::path d = fresh_dir("haze_test_resume_mesh");
+  std::ofstream(d / "s.toml") << small_scene << "[[object]]\nshape = \"mesh\"\nfile = \"tri.obj\"\n";
+  std::ofstream(d / "tri.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const fs::path out = d / "o.exr", partial = d / "o.partial.exr", log = d / "log.txt";
+  const std::string shadow{haze::shadows::default_shadow_method};
+  const Scene scene = load_scene(d / "s.toml");
+  ASSERT_EQ(scene.inputs.size(), 1u);
+  EXPECT_EQ(scene.inputs[0].name, "tri.obj");
+  const std::string key = render_key(d / "s.toml", "closed-form", shadow, 1, 0, scene.inputs);
+  Frame f;
+  f.full_width = scene.camera.width;
+  f.full_height = scene.camera.height;
+  f.window = {0, f.full_width, 0, f.full_height};
+  f.channels = {"R"};
+  f.pixels.assign(static_cast<std::size_t>(f.full_width) * f.full_height, 0.0f);
+  const int tiles = ((f.full_width + 15) / 16) * ((f.full_height + 15) / 16);
+  f.tile_done.assign(tiles, 0);
+  f.tile_done[0] = 1;
+  write_partial(partial, f, RenderMetadata{}, key);
+  // The same mesh: the key matches (the resume itself is tested above).
+  EXPECT_EQ(render_key(d / "s.toml", "closed-form", shadow, 1, 0, load_scene(d / "s.toml").inputs), key);
+  std::ofstream(d / "tri.obj") << "v 0 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\n";
+  const int s = wait_status(spawn_haze({"render", (d / "s.toml").string(), "-o", out.string(), "--resume",
+                                        partial.string()},
+                                       log));
+  ASSERT_TRUE(WIFEXITED(s));
+  EXPECT_EQ(WEXITSTATUS(s), 1);
+  EXPECT_EQ(read_bytes(log), "haze render: error: cannot resume from " + partial.string() +
+                                 ": tri.obj changed since the interrupted render (a file the scene reads); the "
+                                 "result would mix two scenes (render again without --resume, or restore the file)\n");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(fs::exists(partial));
+  fs::remove_all(d);
+}
+
 }  // namespace

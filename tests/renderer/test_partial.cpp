@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "haze/input/files.hpp"
 #include "haze/renderer/image_io.hpp"
 #include "haze/renderer/partial.hpp"
 #include "haze/renderer/render.hpp"
@@ -194,6 +195,40 @@ TEST(Partial, PathAndKey) {
   EXPECT_NE(render_key(d / "s.toml", "mc", "sampled:64", 4, 3), a);
   std::ofstream(d / "s.toml", std::ios::app) << "vfov = 30\n";
   EXPECT_NE(render_key(d / "s.toml", "mc", "sampled:64", 4, 2), a);
+  // Files the scene read: named with their hash (FNV-1a of "abc" is e71fa2190541574b).
+  const SceneInput abc{"m/a.obj", 0xe71fa2190541574bull}, other{"d.json", 1};
+  const std::vector<SceneInput> inputs = {abc, other};
+  const std::string b = render_key(d / "s.toml", "mc", "sampled:64", 4, 2, inputs);
+  EXPECT_EQ(b, render_key(d / "s.toml", "mc", "sampled:64", 4, 2) +
+                   " file m/a.obj e71fa2190541574b file d.json 0000000000000001");
+  EXPECT_EQ(resume_key_file_difference(b, b), "");
+  const std::vector<SceneInput> changed = {abc, {"d.json", 2}}, fewer = {abc}, more = {abc, other, {"x.ply", 3}};
+  EXPECT_EQ(resume_key_file_difference(b, render_key(d / "s.toml", "mc", "sampled:64", 4, 2, changed)),
+            "d.json changed since the interrupted render");
+  EXPECT_EQ(resume_key_file_difference(b, render_key(d / "s.toml", "mc", "sampled:64", 4, 2, fewer)),
+            "d.json was read then and is not now");
+  EXPECT_EQ(resume_key_file_difference(b, render_key(d / "s.toml", "mc", "sampled:64", 4, 3, more)),
+            "x.ply is read now and was not then");
+  // Options alone: not a file difference (the generic message names both keys).
+  EXPECT_EQ(resume_key_file_difference(b, render_key(d / "s.toml", "mc", "sampled:64", 8, 2, inputs)), "");
+  fs::remove_all(d);
+}
+
+// The scene records every file it reads, once each, by the name written in it.
+TEST(Partial, SceneRecordsTheFilesItReads) {
+  const fs::path d = fresh_dir("haze_test_scene_inputs");
+  std::ofstream(d / "tri.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::ofstream(d / "d.json") << R"({"kind": "light_distribution", "legendre_b": [1]})";
+  std::ofstream(d / "s.toml") << "[[light]]\nintensity = 1\ndistribution = {file = \"d.json\"}\n"
+                                 "[[light]]\nintensity = 2\ndistribution = {file = \"d.json\"}\n"
+                                 "[[object]]\nshape = \"mesh\"\nfile = \"tri.obj\"\n";
+  const Scene s = load_scene(d / "s.toml");
+  ASSERT_EQ(s.inputs.size(), 2u);
+  EXPECT_EQ(s.inputs[0].name, "d.json");
+  EXPECT_EQ(s.inputs[0].hash, haze::input::fnv1a(R"({"kind": "light_distribution", "legendre_b": [1]})"));
+  EXPECT_EQ(s.inputs[1].name, "tri.obj");
+  EXPECT_EQ(s.inputs[1].hash, haze::input::fnv1a("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
+  EXPECT_EQ(haze::input::hash_file(d / "tri.obj"), s.inputs[1].hash);
   fs::remove_all(d);
 }
 

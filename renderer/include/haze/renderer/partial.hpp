@@ -15,6 +15,7 @@
 // coordinates, the options and the seed (all of them, mc included).
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 
 #include "haze/renderer/image_io.hpp"
@@ -25,12 +26,17 @@ namespace haze::renderer {
 // OUT with its extension replaced by ".partial.exr" (render.png -> render.partial.exr).
 std::filesystem::path partial_path(const std::filesystem::path& output);
 
-// The resume key: a 64-bit FNV-1a hash of the scene file's bytes (files the scene refers to,
-// such as meshes, are not hashed), the method, the shadow method, spp and seed, as one line
-// of text. A resume is refused unless it matches the partial file's key. Throws
-// std::runtime_error if the scene file cannot be read.
+// The resume key: a 64-bit FNV-1a hash of the scene file's bytes, the method, the shadow
+// method, spp and seed, then " file NAME HASH" for each file the scene read (Scene::inputs:
+// meshes, distribution files), as one line of text. A resume is refused unless it matches the
+// partial file's key. Throws std::runtime_error if the scene file cannot be read.
 std::string render_key(const std::filesystem::path& scene_file, const std::string& method,
-                       const std::string& shadows, int spp, std::uint64_t seed);
+                       const std::string& shadows, int spp, std::uint64_t seed,
+                       std::span<const SceneInput> inputs = {});
+// Why two resume keys differ when the difference is in the files the scene read: "NAME changed
+// since the interrupted render" (or "... is read now and was not then" / "... was read then and
+// is not now"), for the first such file; "" when the files agree (the scene or options differ).
+std::string resume_key_file_difference(const std::string& was, const std::string& now);
 
 // Writes `frame` (typically cancelled, Frame::complete() false) as a partial file, through a
 // temporary file and a rename like write_image. Throws std::runtime_error.

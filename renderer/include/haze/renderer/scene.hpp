@@ -73,8 +73,16 @@ struct Object {
   Rgb albedo{0.8, 0.8, 0.8};
 };
 
+// A file a scene read besides itself (a mesh, a distribution file): its name as written in the
+// scene (relative to the scene's folder) and the 64-bit FNV-1a hash of its bytes.
+struct SceneInput {
+  std::string name;
+  std::uint64_t hash = 0;
+};
+
 struct Scene {
   std::string source;  // the file it was read from (or the name given to parse_scene)
+  std::vector<SceneInput> inputs;  // the files it read, in the order first read, each once
   Camera camera;
   Medium medium;
   std::vector<PointLight> lights;
