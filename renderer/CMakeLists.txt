@@ -5,5 +5,5 @@ add_library(haze::renderer ALIAS haze_renderer)
 target_include_directories(haze_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(haze_renderer
   PUBLIC haze::airlight haze::input haze::methods haze::shadows haze::images
-  PRIVATE TBB::tbb CGAL::CGAL tomlplusplus::tomlplusplus)
+  PRIVATE TBB::tbb CGAL::CGAL tomlplusplus::tomlplusplus TinyGLTF::TinyGLTF)
 haze_target_defaults(haze_renderer)

@@ -151,6 +151,8 @@ int run(Options o) {
     // read and rendered.
     haze::images::preload_images();
     scene = hr::load_scene(o.scene);
+    if (!o.quiet)
+      for (const auto& note : scene.notes) std::fprintf(stderr, "%s\n", note.c_str());
   } catch (const hr::SceneError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return haze::cli::exit_failure;

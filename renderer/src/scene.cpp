@@ -69,6 +69,31 @@ class SceneParser {
     scene.source = source;
     m_inputs = &scene.inputs;
     TableReader top(m_reader, root, "");
+    std::size_t gltf_lights = 0;
+    if (auto* n = top.take("include")) {
+      if (!n->is_string() || (std::filesystem::path(n->as_string()->get()).extension() != ".gltf" &&
+                              std::filesystem::path(n->as_string()->get()).extension() != ".glb")) {
+        fail(*n, "include", "a glTF file name ending in .gltf or .glb (a string)");
+      } else {
+        const std::filesystem::path file = m_base / n->as_string()->get();
+        GltfImport report;
+        try {
+          read_gltf(file, scene, report);
+        } catch (const SceneError& e) {
+          m_diag.error(n->source(), std::string("include: ") + e.what());
+        }
+        for (const auto& f : report.files) {
+          try {
+            record_input(f.lexically_relative(m_base).string(), input::hash_file(f));
+          } catch (const std::exception& e) {
+            m_diag.error(n->source(), std::string("include: ") + e.what());
+          }
+        }
+        m_triangles += report.triangles;
+        gltf_lights = scene.lights.size();
+        for (auto& note : report.notes(file.string())) scene.notes.push_back(std::move(note));
+      }
+    }
     if (auto* n = top.take("camera")) {
       if (auto* t = table_of(*n, "camera")) camera(*t, scene.camera);
     }
@@ -80,7 +105,26 @@ class SceneParser {
     }
     if (auto* n = top.take("light")) {
       for_each_table(*n, "light", [&](const toml::table& t, const std::string& path) {
-        scene.lights.push_back(light(t, path));
+        // gltf = "NAME": this table changes the included glTF light of that name.
+        if (const toml::node* g = t.get("gltf")) {
+          std::string names;
+          for (std::size_t i = 0; i < gltf_lights; ++i)
+            names += (names.empty() ? "\"" : ", \"") + scene.lights[i].name + "\"";
+          if (!g->is_string()) {
+            fail(*g, path + ".gltf", "the name of a light of the included glTF file (a string)");
+            return;
+          }
+          for (std::size_t i = 0; i < gltf_lights; ++i)
+            if (scene.lights[i].name == g->as_string()->get()) {
+              scene.lights[i] = light(t, path, scene.lights[i], true);
+              return;
+            }
+          m_diag.error(g->source(), path + ".gltf: no light named \"" + g->as_string()->get() +
+                                        "\" in the included glTF file; expected one of: " +
+                                        (names.empty() ? std::string("(none: it has no point or spot light)") : names));
+          return;
+        }
+        scene.lights.push_back(light(t, path, PointLight{}, false));
       });
     }
     if (auto* n = top.take("object")) {
@@ -88,7 +132,7 @@ class SceneParser {
         if (auto o = object(t, path)) scene.objects.push_back(std::move(*o));
       });
     }
-    static constexpr std::string_view keys[] = {"camera", "medium", "background", "light", "object"};
+    static constexpr std::string_view keys[] = {"include", "camera", "medium", "background", "light", "object"};
     top.finish(keys, "the scene");
     return scene;
   }
@@ -255,9 +299,10 @@ class SceneParser {
     return text;
   };
 
-  PointLight light(const toml::table& t, const std::string& path) {
-    PointLight l;
+  // A [[light]] table over `l` (a default light, or an included glTF light: from_gltf).
+  PointLight light(const toml::table& t, const std::string& path, PointLight l, bool from_gltf) {
     TableReader r(m_reader, t, path);
+    if (from_gltf) (void)r.take("gltf");
     if (auto* n = r.take("position"))
       if (auto v = vec3(*n, r.key_path("position"))) l.position = *v;
     const toml::node* intensity = r.take("intensity");
@@ -269,7 +314,7 @@ class SceneParser {
       if (auto f = input::read_distribution(m_reader, input::Value(*n), r.key_path("distribution"), m_files)) {
         // A fitted profile carries its intensity; the scene's value, when given, wins. A file
         // without one needs the scene's.
-        if (!intensity && f->needs_intensity) {
+        if (!intensity && !from_gltf && f->needs_intensity) {
           m_diag.error(n->source(), r.key_path("distribution") + ": \"" + f->name.substr(5) +
                                         "\" gives no \"intensity\": {\"watt_per_sr\": ...}; expected intensity = I "
                                         "(W/sr, a number or [r, g, b]) in this [[light]], or a file with watt_per_sr");
@@ -280,7 +325,11 @@ class SceneParser {
         l.distribution_name = std::move(f->name);
       }
     static constexpr std::string_view keys[] = {"position", "intensity", "axis", "distribution"};
-    r.finish(keys, "[[light]]");
+    static constexpr std::string_view gltf_keys[] = {"gltf", "position", "intensity", "axis", "distribution"};
+    if (from_gltf)
+      r.finish(gltf_keys, "[[light]]");
+    else
+      r.finish(keys, "[[light]]");
     return l;
   }
 
@@ -465,6 +514,13 @@ Scene parse_scene(std::string_view text, const std::string& source_name,
 }
 
 Scene load_scene(const std::filesystem::path& file) {
+  if (file.extension() == ".gltf" || file.extension() == ".glb") {
+    Scene scene = load_gltf(file);
+    if (scene.lights.empty())
+      throw SceneError(file.string() + ": error: the glTF file has no point or spot light (KHR_lights_punctual); "
+                                       "expected at least one (without a light every pixel is the background)");
+    return scene;
+  }
   std::string text;
   try {
     text = input::read_file_limited(file, max_scene_file_bytes);

@@ -251,7 +251,7 @@ TEST(SceneErrors, UnknownKeysAreListedOneByOne) {
 
 TEST(SceneErrors, UnknownTopLevelTable) {
   EXPECT_EQ(error_of("[render]\nspp = 4\n"),
-            "s.toml:1:2: error: unknown key 'render' in the scene; expected one of: camera, "
+            "s.toml:1:2: error: unknown key 'render' in the scene; expected one of: include, camera, "
             "medium, background, light, object\n"
             "[render]\n"
             " ^");

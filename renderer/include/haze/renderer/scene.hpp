@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -63,6 +64,7 @@ struct PointLight {
   Vec3 axis{0, -1, 0};  // unit
   airlight::PiecewiseCosine distribution;  // D, dimensionless; isotropic is 1; may be compact
   std::string distribution_name = "isotropic";
+  std::string name;  // a glTF light's name (TOML lights have none)
 };
 
 // An object in world space (triangles, or an exact sphere: mesh.sphere) with a Lambertian
@@ -83,6 +85,7 @@ struct SceneInput {
 struct Scene {
   std::string source;  // the file it was read from (or the name given to parse_scene)
   std::vector<SceneInput> inputs;  // the files it read, in the order first read, each once
+  std::vector<std::string> notes;  // what an imported file had that haze ignores, one line each
   Camera camera;
   Medium medium;
   std::vector<PointLight> lights;
@@ -133,6 +136,30 @@ Scene load_scene(const std::filesystem::path& file);
 // Scale applies first, then rotation, then translation.
 Scene parse_scene(std::string_view text, const std::string& source_name,
                   const std::filesystem::path& base_dir);
+
+// glTF 2.0 (README "glTF scenes"): meshes with their node transforms (one object per
+// triangle primitive), the first perspective camera (yfov; aspectRatio sets a 480-pixel-high
+// resolution), KHR_lights_punctual point and spot lights (intensity in candela converted at
+// gltf_lumens_per_watt, times the colour; spots with gltf_spot), baseColorFactor as the
+// Lambertian albedo. Any other feature present is listed in Scene::notes, once by name. Errors
+// name the file and the JSON pointer of the element: "s.gltf: error: /nodes/2/mesh: expected
+// a mesh index below 1, got 5". Throws SceneError.
+Scene load_gltf(const std::filesystem::path& file);
+// Candela per W/sr: 683 lm/W, the conversion of haze fit (fit/distribution_file.hpp).
+inline constexpr double gltf_lumens_per_watt = 683.0;
+// The angular falloff glTF defines for a spot light of inner and outer cone angles (radians):
+// D(ς) = clamp((ς − cos outer)/max(0.001, cos inner − cos outer), 0, 1)², exactly, as two
+// pieces (a quadratic ramp and 1).
+airlight::PiecewiseCosine gltf_spot(double inner, double outer);
+// What reading a glTF file found besides the scene: the files it read and what it ignored.
+struct GltfImport {
+  std::vector<std::filesystem::path> files;
+  std::set<std::string> ignored;
+  std::size_t triangles = 0;  // read so far (the scene limit applies to the sum)
+  std::vector<std::string> notes(const std::string& file) const;
+};
+// Appends the glTF file's objects, lights and camera to `scene`. Throws SceneError.
+void read_gltf(const std::filesystem::path& file, Scene& scene, GltfImport& report);
 
 // Triangle meshes of all objects, in order (object i is RayScene object i).
 std::vector<shadows::TriangleMesh> scene_meshes(const Scene& scene);
