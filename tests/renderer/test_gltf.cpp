@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include "haze/input/files.hpp"
@@ -189,6 +190,35 @@ TEST(Gltf, RoomRendersAlone) {
       sum += f.at(x, y, 6);  // surface.R
     }
   EXPECT_GT(sum, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// The binary container: room.gltf's JSON in a .glb (12-byte header, one JSON chunk padded with
+// spaces, buffers still as data URIs) reads as the same scene.
+TEST(Gltf, GlbReadsAsTheSameScene) {
+  std::ifstream in(room, std::ios::binary);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  while (json.size() % 4) json += ' ';
+  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string glb = "glTF" + u32(2) + u32(static_cast<std::uint32_t>(12 + 8 + json.size())) +
+                          u32(static_cast<std::uint32_t>(json.size())) + "JSON" + json;
+  const fs::path d = fs::temp_directory_path() / "haze_test_glb";
+  const fs::path f = write(d, "room.glb", glb);
+  const Scene a = load_gltf(room), b = load_scene(f);
+  ASSERT_EQ(b.objects.size(), a.objects.size());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_EQ(b.objects[i].mesh.triangles, a.objects[i].mesh.triangles);
+    ASSERT_EQ(b.objects[i].mesh.positions.size(), a.objects[i].mesh.positions.size());
+    for (std::size_t k = 0; k < a.objects[i].mesh.positions.size(); ++k)
+      EXPECT_EQ(b.objects[i].mesh.positions[k].y, a.objects[i].mesh.positions[k].y);
+  }
+  ASSERT_EQ(b.lights.size(), 2u);
+  EXPECT_EQ(b.lights[1].intensity[0], a.lights[1].intensity[0]);
+  EXPECT_EQ(b.camera.vfov, a.camera.vfov);
+  fs::remove_all(d);
 }
 
 }  // namespace

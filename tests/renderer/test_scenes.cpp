@@ -53,6 +53,6 @@ TEST_P(ShippedScene, ClosedFormAgreesWithMonteCarlo) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene,
                          ::testing::Values("default", "alley_thick", "alley_thin", "underwater", "searchlight",
-                                           "stage", "fence", "window_shafts", "open_wall"));
+                                           "stage", "fence", "window_shafts", "open_wall", "gltf/room"));
 
 }  // namespace
