@@ -258,7 +258,7 @@ haze::cli::Registration reg{
     "render", "Render a scene file to EXR (all channels) and PNG/JPEG previews",
     [](CLI::App& sub) -> haze::cli::CommandBody {
       auto o = std::make_shared<Options>();
-      sub.add_option("scene", o->scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+      sub.add_option("scene", o->scene, "Scene file (TOML, or glTF 2.0: .gltf, .glb)")->required()->check(CLI::ExistingFile);
       sub.add_option("-o,--output", o->outputs,
                      "Output image(s): .exr (float, all channels, metadata) and/or .png/.jpg "
                      "previews; may be repeated")
