@@ -112,6 +112,8 @@ Scene load_scene(const std::filesystem::path& file);
 // Unlike load_scene, accepts a scene without lights (tests build scenes piece by piece).
 //
 // Tables and keys (all optional; a scene names only what it uses):
+//   include = "scene.gltf" (or .glb): read first by read_gltf; the keys below add to it, and a
+//              [[light]] with gltf = "NAME" changes the glTF light of that name
 //   [camera]   position, look_at, up ([x, y, z]), vfov (degrees), resolution ([w, h])
 //   [medium]   sigma_s, sigma_a (number or [r, g, b], 1/length; defaults 0.1 and 0),
 //              phase = "isotropic" | "rayleigh" | "hazy-mie" | "murky-mie"
