@@ -222,3 +222,69 @@ TEST(Gltf, GlbReadsAsTheSameScene) {
 }
 
 }  // namespace
+
+namespace {
+
+// End to end: the glTF room renders as the same scene written by hand in TOML from the
+// script's values (primitives with Euler angles, W/sr, the spot's falloff as two power pieces),
+// so transforms, camera, lights and colours are all imported as the script meant them.
+TEST(Gltf, RoomRendersAsTheSameSceneWrittenInToml) {
+  const double c12 = std::cos(12 * deg), s12 = std::sin(12 * deg);
+  const double co = std::cos(0.45), ci = std::cos(0.2), k = 1 / ((ci - co) * (ci - co));
+  char toml[4096];
+  std::snprintf(toml, sizeof toml, R"(
+[camera]
+position = [0, 2, 7]
+look_at = [0, %.17g, %.17g]
+up = [0, %.17g, %.17g]
+vfov = %.17g
+resolution = [720, 480]
+[[light]]
+position = [2, 3, 2]
+intensity = [%.17g, %.17g, %.17g]
+[[light]]
+position = [-1, 4, 1]
+axis = [0, -1, 0]
+intensity = %.17g
+distribution = {pieces = [{from = %.17g, to = %.17g, power = [%.17g, %.17g, %.17g]}, {from = %.17g, to = 1, power = [1]}]}
+[[object]]
+shape = "plane"
+size = 10
+albedo = [0.6, 0.6, 0.55]
+[[object]]
+shape = "box"
+scale = [0.6, 1, 0.6]
+rotate = [0, 30, 0]
+translate = [0.8, 0.5, 0]
+albedo = [0.8, 0.3, 0.2]
+[[object]]
+shape = "box"
+scale = [0.3, 2, 0.3]
+translate = [-1.5, 1, -0.5]
+albedo = [0.8, 0.3, 0.2]
+)",
+                2 - s12, 7 - c12, c12, -s12, 0.7 / deg, 3000 / 683.0, 2700 / 683.0, 2400 / 683.0, 20000 / 683.0, co,
+                ci, co * co * k, -2 * co * k, k, ci);
+  const Scene by_hand = parse_scene(toml, "room.toml", "."), imported = load_gltf(room);
+  RenderOptions opt;
+  opt.has_crop = true;
+  opt.crop = {0, 720, 160, 400};  // the spot's pool, the boxes, their shadows, the lamp's glow
+  const Frame a = render(by_hand, opt), b = render(imported, opt);
+  int differ = 0;
+  double sum = 0, total = 0;
+  for (int y = 0; y < a.window.height(); ++y)
+    for (int x = 0; x < a.window.width(); ++x)
+      for (int ch = 0; ch < 3; ++ch) {
+        const double u = a.at(x, y, ch), v = b.at(x, y, ch);
+        sum += std::abs(u - v);
+        total += u;
+        differ += std::abs(u - v) > 1e-5 * (std::abs(u) + 1e-6);
+      }
+  // Single-precision geometry through two routes (quaternions, Euler angles): at most a few
+  // rays grazing an edge may land on the other side.
+  EXPECT_LE(differ, 20) << "of " << a.window.width() * a.window.height() * 3;
+  EXPECT_LT(sum / total, 1e-5);
+  EXPECT_GT(total, 0);
+}
+
+}  // namespace
