@@ -154,6 +154,8 @@ int run(Options o) {
     // read and rendered.
     haze::images::preload_images();
     scene = hr::load_scene(o.scene);
+    if (!o.quiet)
+      for (const auto& note : scene.notes) std::fprintf(stderr, "%s\n", note.c_str());
   } catch (const hr::SceneError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return haze::cli::exit_failure;
@@ -167,7 +169,7 @@ int run(Options o) {
   }
   std::string key;
   try {
-    key = hr::render_key(o.scene, o.method, o.shadows, o.spp, o.seed);
+    key = hr::render_key(o.scene, o.method, o.shadows, o.spp, o.seed, scene.inputs);
   } catch (const std::runtime_error& e) {
     std::fprintf(stderr, "haze render: error: %s\n", e.what());
     return haze::cli::exit_failure;
@@ -178,6 +180,13 @@ int run(Options o) {
       partial = hr::read_partial(o.resume);
     } catch (const std::runtime_error& e) {
       std::fprintf(stderr, "haze render: error: %s\n", e.what());
+      return haze::cli::exit_failure;
+    }
+    if (const std::string file = hr::resume_key_file_difference(partial.resume_key, key); !file.empty()) {
+      std::fprintf(stderr,
+                   "haze render: error: cannot resume from %s: %s (a file the scene reads); the result would "
+                   "mix two scenes (render again without --resume, or restore the file)\n",
+                   o.resume.c_str(), file.c_str());
       return haze::cli::exit_failure;
     }
     if (partial.resume_key != key) {
@@ -252,7 +261,7 @@ haze::cli::Registration reg{
     "render", "Render a scene file to EXR (all channels) and PNG/JPEG previews",
     [](CLI::App& sub) -> haze::cli::CommandBody {
       auto o = std::make_shared<Options>();
-      sub.add_option("scene", o->scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+      sub.add_option("scene", o->scene, "Scene file (TOML, or glTF 2.0: .gltf, .glb)")->required()->check(CLI::ExistingFile);
       sub.add_option("-o,--output", o->outputs,
                      "Output image(s): .exr (float, all channels, metadata) and/or .png/.jpg "
                      "previews; may be repeated")
@@ -270,7 +279,7 @@ haze::cli::Registration reg{
                      "rays per ray and light, refined by bisection) or none")
           ->capture_default_str();
       sub.add_option("--spp", o->spp,
-                     "Camera rays per pixel: stratified sub-pixel positions (jittered for mc)")
+                     "Camera rays per pixel: an m x m grid for N = m*m, a rank-1 lattice otherwise (jittered for mc)")
           ->check(CLI::Range(1, 1 << 20))
           ->capture_default_str();
       sub.add_option("--seed", o->seed, "Monte Carlo seed (mc)")->capture_default_str();

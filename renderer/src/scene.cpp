@@ -67,7 +67,33 @@ class SceneParser {
   Scene parse(const toml::table& root, const std::string& source) {
     Scene scene;
     scene.source = source;
+    m_inputs = &scene.inputs;
     TableReader top(m_reader, root, "");
+    std::size_t gltf_lights = 0;
+    if (auto* n = top.take("include")) {
+      if (!n->is_string() || (std::filesystem::path(n->as_string()->get()).extension() != ".gltf" &&
+                              std::filesystem::path(n->as_string()->get()).extension() != ".glb")) {
+        fail(*n, "include", "a glTF file name ending in .gltf or .glb (a string)");
+      } else {
+        const std::filesystem::path file = m_base / n->as_string()->get();
+        GltfImport report;
+        try {
+          read_gltf(file, scene, report);
+        } catch (const SceneError& e) {
+          m_diag.error(n->source(), std::string("include: ") + e.what());
+        }
+        for (const auto& f : report.files) {
+          try {
+            record_input(f.lexically_relative(m_base).string(), input::hash_file(f));
+          } catch (const std::exception& e) {
+            m_diag.error(n->source(), std::string("include: ") + e.what());
+          }
+        }
+        m_triangles += report.triangles;
+        gltf_lights = scene.lights.size();
+        for (auto& note : report.notes(file.string())) scene.notes.push_back(std::move(note));
+      }
+    }
     if (auto* n = top.take("camera")) {
       if (auto* t = table_of(*n, "camera")) camera(*t, scene.camera);
     }
@@ -79,7 +105,26 @@ class SceneParser {
     }
     if (auto* n = top.take("light")) {
       for_each_table(*n, "light", [&](const toml::table& t, const std::string& path) {
-        scene.lights.push_back(light(t, path));
+        // gltf = "NAME": this table changes the included glTF light of that name.
+        if (const toml::node* g = t.get("gltf")) {
+          std::string names;
+          for (std::size_t i = 0; i < gltf_lights; ++i)
+            names += (names.empty() ? "\"" : ", \"") + scene.lights[i].name + "\"";
+          if (!g->is_string()) {
+            fail(*g, path + ".gltf", "the name of a light of the included glTF file (a string)");
+            return;
+          }
+          for (std::size_t i = 0; i < gltf_lights; ++i)
+            if (scene.lights[i].name == g->as_string()->get()) {
+              scene.lights[i] = light(t, path, scene.lights[i], true);
+              return;
+            }
+          m_diag.error(g->source(), path + ".gltf: no light named \"" + g->as_string()->get() +
+                                        "\" in the included glTF file; expected one of: " +
+                                        (names.empty() ? std::string("(none: it has no point or spot light)") : names));
+          return;
+        }
+        scene.lights.push_back(light(t, path, PointLight{}, false));
       });
     }
     if (auto* n = top.take("object")) {
@@ -87,7 +132,7 @@ class SceneParser {
         if (auto o = object(t, path)) scene.objects.push_back(std::move(*o));
       });
     }
-    static constexpr std::string_view keys[] = {"camera", "medium", "background", "light", "object"};
+    static constexpr std::string_view keys[] = {"include", "camera", "medium", "background", "light", "object"};
     top.finish(keys, "the scene");
     return scene;
   }
@@ -97,6 +142,13 @@ class SceneParser {
   input::Reader m_reader;
   std::filesystem::path m_base;
   std::size_t m_triangles = 0;   // triangles of the objects read so far
+  std::vector<SceneInput>* m_inputs = nullptr;  // the scene's record of the files it read
+
+  void record_input(const std::string& name, std::uint64_t hash) {
+    for (const SceneInput& i : *m_inputs)
+      if (i.name == name) return;
+    m_inputs->push_back({name, hash});
+  }
 
   void fail(const toml::node& n, const std::string& path, const std::string& expected) {
     m_reader.fail(input::Value(n), path, expected);
@@ -229,7 +281,8 @@ class SceneParser {
     if (auto* n = r.take("sigma_a"))
       if (auto c = rgb(*n, "medium.sigma_a")) m.sigma_a = *c;
     if (auto* n = r.take("phase"))
-      if (auto f = input::read_phase(m_reader, input::Value(*n), "medium.phase", m_files)) {
+      if (auto f = input::read_phase(m_reader, input::Value(*n), "medium.phase", m_files,
+                                           input::PowerCheck::former_meaning)) {
         m.phase = std::move(f->f);
         m.phase_name = std::move(f->name);
       }
@@ -241,12 +294,15 @@ class SceneParser {
   const input::FileLoader m_files = [this](const std::string& name, std::string& shown) {
     const std::filesystem::path file = m_base / name;
     shown = file.string();
-    return input::read_file_limited(file, max_scene_file_bytes);
+    std::string text = input::read_file_limited(file, max_scene_file_bytes);
+    record_input(name, input::fnv1a(text));
+    return text;
   };
 
-  PointLight light(const toml::table& t, const std::string& path) {
-    PointLight l;
+  // A [[light]] table over `l` (a default light, or an included glTF light: from_gltf).
+  PointLight light(const toml::table& t, const std::string& path, PointLight l, bool from_gltf) {
     TableReader r(m_reader, t, path);
+    if (from_gltf) (void)r.take("gltf");
     if (auto* n = r.take("position"))
       if (auto v = vec3(*n, r.key_path("position"))) l.position = *v;
     const toml::node* intensity = r.take("intensity");
@@ -256,13 +312,24 @@ class SceneParser {
       if (auto v = direction(*n, r.key_path("axis"))) l.axis = *v;
     if (auto* n = r.take("distribution"))
       if (auto f = input::read_distribution(m_reader, input::Value(*n), r.key_path("distribution"), m_files)) {
+        // A fitted profile carries its intensity; the scene's value, when given, wins. A file
+        // without one needs the scene's.
+        if (!intensity && !from_gltf && f->needs_intensity) {
+          m_diag.error(n->source(), r.key_path("distribution") + ": \"" + f->name.substr(5) +
+                                        "\" gives no \"intensity\": {\"watt_per_sr\": ...}; expected intensity = I "
+                                        "(W/sr, a number or [r, g, b]) in this [[light]], or a file with watt_per_sr");
+        } else if (!intensity && f->watt_per_sr >= 0) {
+          l.intensity = {f->watt_per_sr, f->watt_per_sr, f->watt_per_sr};
+        }
         l.distribution = std::move(f->f);
         l.distribution_name = std::move(f->name);
-        // A fitted profile carries its intensity; the scene's value, when given, wins.
-        if (!intensity && f->watt_per_sr >= 0) l.intensity = {f->watt_per_sr, f->watt_per_sr, f->watt_per_sr};
       }
     static constexpr std::string_view keys[] = {"position", "intensity", "axis", "distribution"};
-    r.finish(keys, "[[light]]");
+    static constexpr std::string_view gltf_keys[] = {"gltf", "position", "intensity", "axis", "distribution"};
+    if (from_gltf)
+      r.finish(gltf_keys, "[[light]]");
+    else
+      r.finish(keys, "[[light]]");
     return l;
   }
 
@@ -309,12 +376,16 @@ class SceneParser {
         keys.push_back("radius");
         keys.push_back("segments");
         double radius = 1;
-        long long segments = 64;
         if (auto* n = r.take("radius"))
           if (auto v = number(*n, r.key_path("radius"), 0, HUGE_VAL, true, "> 0")) radius = *v;
-        if (auto* n = r.take("segments"))
-          if (auto v = integer(*n, r.key_path("segments"), 3, 4096, "in [3, 4096]")) segments = *v;
-        mesh = detail::sphere_mesh(radius, static_cast<int>(segments));
+        // An exact sphere, or with `segments` the tessellated one (kept for comparisons).
+        if (auto* n = r.take("segments")) {
+          if (auto v = integer(*n, r.key_path("segments"), 3, 4096, "in [3, 4096]"))
+            mesh = detail::sphere_mesh(radius, static_cast<int>(*v));
+        } else {
+          mesh = shadows::TriangleMesh{};
+          mesh->sphere = shadows::Sphere{{0, 0, 0}, {Vec3{1 / radius, 0, 0}, Vec3{0, 1 / radius, 0}, Vec3{0, 0, 1 / radius}}};
+        }
       } else if (o.shape == "mesh") {
         keys.push_back("file");
         const toml::node* file = r.take("file");
@@ -325,6 +396,7 @@ class SceneParser {
         } else {
           try {
             mesh = detail::read_mesh_file(m_base / file->as_string()->get());
+            record_input(file->as_string()->get(), input::hash_file(m_base / file->as_string()->get()));
           } catch (const std::exception& e) {
             m_diag.error(file->source(), r.key_path("file") + ": " + e.what());
           }
@@ -371,13 +443,20 @@ class SceneParser {
     const double cx = std::cos(r.x * k), sx = std::sin(r.x * k);
     const double cy = std::cos(r.y * k), sy = std::sin(r.y * k);
     const double cz = std::cos(r.z * k), sz = std::sin(r.z * k);
-    for (Vec3& p : m.positions) {
-      Vec3 q{p.x * s.x, p.y * s.y, p.z * s.z};
+    const auto rotate = [&](Vec3 q) {
       q = {q.x, cx * q.y - sx * q.z, sx * q.y + cx * q.z};
       q = {cy * q.x + sy * q.z, q.y, -sy * q.x + cy * q.z};
-      q = {cz * q.x - sz * q.y, sz * q.x + cz * q.y, q.z};
-      p = q + t;
+      return Vec3{cz * q.x - sz * q.y, sz * q.x + cz * q.y, q.z};
+    };
+    if (m.sphere) {
+      // x = R·S·u + t for u with |A₀u| = 1, so A = A₀·S⁻¹·Rᵀ: row i is (A₀)_ii / s_i · R e_i
+      // (A₀ = I/radius is diagonal).
+      shadows::Sphere& sp = *m.sphere;
+      const double a[3] = {sp.to_unit[0].x / s.x, sp.to_unit[1].y / s.y, sp.to_unit[2].z / s.z};
+      sp.to_unit = {a[0] * rotate({1, 0, 0}), a[1] * rotate({0, 1, 0}), a[2] * rotate({0, 0, 1})};
+      sp.centre = rotate(sp.centre) + t;
     }
+    for (Vec3& p : m.positions) p = rotate(Vec3{p.x * s.x, p.y * s.y, p.z * s.z}) + t;
     // A mirroring scale flips the winding; restore outward orientation.
     if (s.x * s.y * s.z < 0)
       for (auto& tri : m.triangles) std::swap(tri[1], tri[2]);
@@ -386,23 +465,62 @@ class SceneParser {
 
 }  // namespace
 
-Scene parse_scene(std::string_view text, const std::string& source_name,
-                  const std::filesystem::path& base_dir) {
+namespace {
+
+// parse_scene, and for a scene file to render (load_scene) the checks that it says something:
+// TOML, not empty, with a light. A file not named .toml is named as such in those messages.
+Scene parse_scene_text(std::string_view text, const std::string& source_name,
+                       const std::filesystem::path& base_dir, bool to_render) {
   Diagnostics diag(text, source_name);
+  const bool toml_name = std::filesystem::path(source_name).extension() == ".toml";
+  const std::string not_toml_note =
+      to_render && !toml_name ? " (" + std::filesystem::path(source_name).filename().string() +
+                                    " is not named .toml; haze reads TOML scene files)"
+                              : "";
   toml::table root;
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    diag.error(e.source(), "invalid TOML: " + std::string(e.description()));
+    if (to_render && !toml_name)
+      diag.error(e.source(), "not a TOML file (invalid TOML: " + std::string(e.description()) +
+                                 "); expected a TOML scene file (the README's \"Scene files\")");
+    else
+      diag.error(e.source(), "invalid TOML: " + std::string(e.description()));
     throw SceneError(diag.report());
   }
   SceneParser parser(diag, base_dir);
   Scene scene = parser.parse(root, source_name);
   if (diag.any()) throw SceneError(diag.report());
+  if (to_render && (root.empty() || scene.lights.empty())) {
+    // Where a [[light]] would go: the line after the last.
+    std::uint32_t lines = 0;
+    for (char c : text) lines += c == '\n';
+    if (!text.empty() && text.back() != '\n') ++lines;
+    if (root.empty())
+      diag.error(input::SourcePosition{1, 1}, "the scene file is empty; expected a TOML scene with at least one [[light]]" + not_toml_note);
+    else
+      diag.error(input::SourcePosition{lines + 1, 1}, "the scene has no [[light]]; expected at least one [[light]] table (without a "
+                                 "light every pixel is the background)" + not_toml_note);
+    throw SceneError(diag.report());
+  }
   return scene;
 }
 
+}  // namespace
+
+Scene parse_scene(std::string_view text, const std::string& source_name,
+                  const std::filesystem::path& base_dir) {
+  return parse_scene_text(text, source_name, base_dir, false);
+}
+
 Scene load_scene(const std::filesystem::path& file) {
+  if (file.extension() == ".gltf" || file.extension() == ".glb") {
+    Scene scene = load_gltf(file);
+    if (scene.lights.empty())
+      throw SceneError(file.string() + ": error: the glTF file has no point or spot light (KHR_lights_punctual); "
+                                       "expected at least one (without a light every pixel is the background)");
+    return scene;
+  }
   std::string text;
   try {
     text = input::read_file_limited(file, max_scene_file_bytes);
@@ -417,7 +535,7 @@ Scene load_scene(const std::filesystem::path& file) {
       throw SceneError(file.string() + ": error: the scene file is not a regular file");
     throw SceneError(file.string() + ": error: cannot open the scene file");
   }
-  return parse_scene(text, file.string(), file.parent_path());
+  return parse_scene_text(text, file.string(), file.parent_path(), true);
 }
 
 std::vector<shadows::TriangleMesh> scene_meshes(const Scene& scene) {
