@@ -41,6 +41,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace haze::airlight {
 
@@ -178,6 +179,62 @@ void SphericalHarmonics::even_odd(Vec3 w, double& even, double& odd) const {
   odd = sum[1];
 }
 
+void SphericalHarmonics::even_odd_many(const double* x, const double* y, const double* z, int count,
+                                       double* even, double* odd, std::vector<double>& scratch) const {
+  const std::size_t c = static_cast<std::size_t>(std::max(count, 0));
+  scratch.resize(8 * c);
+  double* __restrict qa = scratch.data();  // q_{l-1}
+  double* __restrict qb = qa + c;          // q_{l-2}, overwritten by q_l
+  double* __restrict acc[2][2] = {{qb + c, qb + 2 * c}, {qb + 3 * c, qb + 4 * c}};  // [cos|sin][parity]
+  double* __restrict wr = qb + 5 * c;
+  double* __restrict wi = qb + 6 * c;
+  for (std::size_t j = 0; j < c; ++j) {
+    wr[j] = 1;
+    wi[j] = 0;
+    even[j] = odd[j] = 0;
+  }
+  const int n = m_degree;
+  for (int m = 0; m <= n; ++m) {
+    const std::size_t s = m_start[m];
+    const double* ac = m_cos_by_m.data() + s;
+    const double* as = m_sin_by_m.data() + s;
+    const double* al = m_alpha.data() + s;
+    const double* be = m_beta.data() + s;
+    const double diag = m_diag[m];
+    const int p0 = m & 1;
+    for (std::size_t j = 0; j < c; ++j) {
+      qa[j] = diag;
+      qb[j] = 0;
+      acc[0][p0][j] = ac[0] * diag;
+      acc[1][p0][j] = as[0] * diag;
+      acc[0][1 - p0][j] = 0;
+      acc[1][1 - p0][j] = 0;
+    }
+    double* __restrict q1 = qa;
+    double* __restrict q2 = qb;
+    const int len = n - m;
+    for (int i = 1; i <= len; ++i) {
+      const double a = al[i], b = be[i], kc = ac[i], ks = as[i];
+      double* __restrict tc = acc[0][(m + i) & 1];
+      double* __restrict ts = acc[1][(m + i) & 1];
+      for (std::size_t j = 0; j < c; ++j) {
+        const double q = a * z[j] * q1[j] - b * q2[j];
+        q2[j] = q;
+        tc[j] += kc * q;
+        ts[j] += ks * q;
+      }
+      std::swap(q1, q2);
+    }
+    for (std::size_t j = 0; j < c; ++j) {
+      even[j] += wr[j] * acc[0][0][j] + wi[j] * acc[1][0][j];
+      odd[j] += wr[j] * acc[0][1][j] + wi[j] * acc[1][1][j];
+      const double tr = wr[j] * x[j] - wi[j] * y[j];
+      wi[j] = wr[j] * y[j] + wi[j] * x[j];
+      wr[j] = tr;
+    }
+  }
+}
+
 double SphericalHarmonics::operator()(Vec3 local) const {
   double e = 0, o = 0;
   even_odd(local, e, o);
@@ -214,12 +271,18 @@ void circle_coefficients(const SphericalHarmonics& d, Vec3 a, Vec3 b, std::vecto
     }
   }
   ws.values.resize(2 * static_cast<std::size_t>(half));
+  ws.x.resize(half);
+  ws.y.resize(half);
+  ws.z.resize(half);
   double* even = ws.values.data();
   double* odd = even + half;
   for (int j = 0; j < half; ++j) {
     const double cj = ws.cos_table[j], sj = ws.sin_table[j];
-    d.even_odd(Vec3{cj * a.x + sj * b.x, cj * a.y + sj * b.y, cj * a.z + sj * b.z}, even[j], odd[j]);
+    ws.x[j] = cj * a.x + sj * b.x;
+    ws.y[j] = cj * a.y + sj * b.y;
+    ws.z[j] = std::clamp(cj * a.z + sj * b.z, -1.0, 1.0);
   }
+  d.even_odd_many(ws.x.data(), ws.y.data(), ws.z.data(), half, even, odd, ws.scratch);
   out.resize(static_cast<std::size_t>(n) + 1);
   const double scale = 1.0 / half;  // 2/M
   for (int k = 0; k <= n; ++k) {

@@ -89,6 +89,12 @@ class SphericalHarmonics {
   // D(−ω) = even − odd (Y_l^m(−ω) = (−1)^l Y_l^m(ω)).
   void even_odd(Vec3 local, double& even, double& odd) const;
 
+  // even_odd at `count` unit local directions (x[j], y[j], z[j]) at once, the directions in the
+  // innermost loop (independent recurrences side by side, which the compiler pipelines and
+  // vectorises); the same values as even_odd up to the order of rounding. `scratch` is reused.
+  void even_odd_many(const double* x, const double* y, const double* z, int count, double* even,
+                     double* odd, std::vector<double>& scratch) const;
+
   // ∫ D dω = 4π a_00.
   double sphere_integral() const;
   // The scalar multiple.
@@ -109,7 +115,7 @@ class SphericalHarmonics {
 struct CircleWorkspace {
   int samples = 0;
   std::vector<double> cos_table, sin_table;  // cos, sin of 2π q / samples
-  std::vector<double> values;
+  std::vector<double> values, x, y, z, scratch;
 };
 
 // Trigonometric coefficients of D along a great circle: with a, b orthonormal local vectors
@@ -117,7 +123,9 @@ struct CircleWorkspace {
 // out[k] = c_k for k = 0..N (c_{−k} = conj c_k), the convention of trig_coefficients
 // (closed_form.hpp). Exact up to rounding (|error| a few ulps · sqrt(N) · max|D|): D sampled at
 // M = 2N + 2 equispaced θ and a discrete Fourier transform (derivation in spherical.cpp). Cost
-// (N + 1) evaluations of the even and odd parts, each O(N²), and an O(N²) transform.
+// (N + 1) evaluations of the even and odd parts, each O(N²) (side by side, even_odd_many), and
+// an O(N²) transform: O(N³), measured by `haze bench circle` (about 145 µs at N = 64, 21 µs at
+// 32, 1.4 µs at 8, against 1.2 µs, 0.5 µs and 0.25 µs for the zonal trig_coefficients).
 void circle_coefficients(const SphericalHarmonics& d, Vec3 a, Vec3 b,
                          std::vector<std::complex<double>>& out, CircleWorkspace& ws);
 
