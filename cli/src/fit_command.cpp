@@ -15,6 +15,7 @@
 #include "haze/fit/parse_error.hpp"
 #include "haze/fit/plot.hpp"
 #include "haze/fit/profile.hpp"
+#include "haze/fit/spherical_fit.hpp"
 #include "haze/fit/symmetric.hpp"
 
 namespace {
@@ -29,6 +30,48 @@ struct Options {
   haze::fit::CompactOptions compact;
 };
 
+// The spherical form: every C-plane (haze/fit/spherical_fit.hpp).
+int run_spherical(const Options& o, const haze::fit::Photometry& p, haze::fit::DistributionInfo info) {
+  using namespace haze::fit;
+  if (o.fit.robust) {
+    std::fprintf(stderr, "haze fit: error: --robust is not supported by the spherical form\n");
+    return haze::cli::exit_usage;
+  }
+  if (!o.plot.empty()) {
+    std::fprintf(stderr, "haze fit: error: --plot is not available for the spherical form yet\n");
+    return haze::cli::exit_usage;
+  }
+  const SphereGrid grid = sphere_grid(p);
+  double peak = 0;
+  for (const auto& plane : grid.value)
+    for (double v : plane) peak = std::max(peak, v);
+  info.peak_candela = peak;
+  const auto t0 = std::chrono::steady_clock::now();
+  SphericalFitResult fit;
+  try {
+    fit = fit_spherical(grid, o.fit);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "haze fit: error: %s: %s\n", o.profile.c_str(), e.what());
+    return haze::cli::exit_failure;
+  }
+  info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  try {
+    write_file_atomically(o.output, distribution_json(fit, info));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "haze fit: error: %s\n", e.what());
+    return haze::cli::exit_failure;
+  }
+  if (!fit.met_tolerance && o.fit.order < 0)
+    std::fprintf(stderr, "haze fit: warning: %s: tolerance %g not met up to degree %d\n", o.profile.c_str(),
+                 o.fit.tolerance, fit.degree);
+  std::printf("%s: spherical degree %d (type %s, asymmetry %.1f%%), rms %.3g%%, max %.3g%% of peak at C=%g gamma=%g, "
+              "flux error %.1e, min/peak %.1e (before lift %.1e), %.3f s -> %s\n",
+              o.profile.c_str(), fit.degree, info.photometric_type.c_str(), 100 * info.asymmetry, 100 * fit.rms_error,
+              100 * fit.max_error, fit.max_error_c_deg, fit.max_error_gamma_deg, fit.flux_error, fit.min_over_peak,
+              fit.min_before_lift, info.seconds, o.output.c_str());
+  return haze::cli::exit_ok;
+}
+
 int run(const Options& o) {
   using namespace haze::fit;
   DistributionInfo info;
@@ -36,17 +79,45 @@ int run(const Options& o) {
   info.phase = o.phase;
   info.options = o.fit;
   SymmetricProfile profile;
+  Photometry photometry;
+  bool spherical = o.form == "spherical";
   try {
     if (o.phase) {
       profile = parse_phase_table(read_file_bytes(o.profile), o.profile);
       info.source_format = "CSV phase table";
     } else {
-      const Photometry p = read_profile(o.profile, o.tilt_deg);
+      photometry = read_profile(o.profile, o.tilt_deg);
+      const Photometry& p = photometry;
       for (const std::string& note : p.notes) std::fprintf(stderr, "haze fit: note: %s: %s\n", o.profile.c_str(), note.c_str());
       profile = azimuthal_average(p);
       info.source_format = p.format;
       info.asymmetry = profile.asymmetry;
-      if (profile.asymmetry > o.asymmetry_warning)
+      info.photometric_type = p.type == PhotometricType::b ? "B" : p.type == PhotometricType::a ? "A" : "C";
+      if (p.type != PhotometricType::c) {
+        // Type B and A grids are about another polar axis: only the spherical form describes them.
+        if (o.form == "legendre" || o.form == "compact") {
+          std::fprintf(stderr,
+                       "haze fit: error: %s: a type %s profile is fitted in the spherical form only (--form "
+                       "spherical or auto), got --form %s\n",
+                       o.profile.c_str(), info.photometric_type.c_str(), o.form.c_str());
+          return haze::cli::exit_failure;
+        }
+        spherical = true;
+        info.asymmetry = 1;
+      } else if (o.form == "auto" && profile.asymmetry > o.asymmetry_warning) {
+        spherical = true;
+        std::fprintf(stderr,
+                     "haze fit: note: %s: the C=%g plane differs from the azimuthal average by %.1f%% of the peak at "
+                     "gamma=%g, above --asymmetry-warning %.3g%%: fitting every C-plane (spherical form)\n",
+                     o.profile.c_str(), profile.asymmetry_c_deg, 100 * profile.asymmetry, profile.asymmetry_gamma_deg,
+                     100 * o.asymmetry_warning);
+      } else if (o.form == "auto") {
+        std::fprintf(stderr,
+                     "haze fit: note: %s: asymmetry %.1f%% of the peak, within --asymmetry-warning %.3g%%: "
+                     "symmetric form\n",
+                     o.profile.c_str(), 100 * profile.asymmetry, 100 * o.asymmetry_warning);
+      }
+      if (!spherical && profile.asymmetry > o.asymmetry_warning)
         std::fprintf(stderr,
                      "haze fit: warning: %s is not rotationally symmetric: the C=%g plane differs from the "
                      "azimuthal average by %.1f%% of the peak at gamma=%g; the fit is of the average\n",
@@ -63,6 +134,7 @@ int run(const Options& o) {
     std::fprintf(stderr, "haze fit: error: %s: the profile is zero everywhere\n", o.profile.c_str());
     return haze::cli::exit_failure;
   }
+  if (spherical) return run_spherical(o, photometry, info);
   if (o.fit.order >= static_cast<int>(profile.theta_deg.size())) {
     std::fprintf(stderr, "haze fit: error: %s: --order %d needs more than the profile's %zu angles\n",
                  o.profile.c_str(), o.fit.order, profile.theta_deg.size());
@@ -159,14 +231,17 @@ haze::cli::Registration reg{
           ->check(CLI::Range(-180.0, 180.0));
       sub.add_option("--form", o->form,
                      "legendre: one series on the whole sphere; compact: one piece, zero beyond the angle where the "
-                     "profile falls below --cutoff-fraction of the peak; auto: both, write the one with fewer terms")
-          ->check(CLI::IsMember({"legendre", "compact", "auto"}))->capture_default_str();
+                     "profile falls below --cutoff-fraction of the peak; spherical: every C-plane, spherical harmonics up to "
+                     "degree 64; auto: spherical when the asymmetry exceeds --asymmetry-warning (and for type B/A "
+                     "files), else legendre and compact, writing the one with fewer terms")
+          ->check(CLI::IsMember({"legendre", "compact", "spherical", "auto"}))->capture_default_str();
       sub.add_option("--cutoff-fraction", o->compact.cutoff_fraction,
                      "compact form: the piece ends one node beyond the last value above this fraction of the peak")
           ->check(CLI::Range(0.0, 1.0))->capture_default_str();
       sub.add_flag("--phase", o->phase, "PROFILE is a tabulated phase function; writes a_n with a_0 = 1");
       sub.add_option("--asymmetry-warning", o->asymmetry_warning,
-                     "warn when a C plane differs from the azimuthal average by more than this fraction of the peak")
+                     "warn when a C plane differs from the azimuthal average by more than this fraction of the peak; "
+                     "with --form auto, fit every C-plane (spherical form) above it")
           ->check(CLI::NonNegativeNumber)->capture_default_str();
       return [o] { return run(*o); };
     }};

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -87,6 +88,50 @@ std::string distribution_json(const FitResult& fit, const DistributionInfo& info
     if (a->compact) alt["piece"] = {a->piece_from, a->piece_to};
     j["alternative"] = alt;
   }
+  return j.dump(1) + "\n";
+}
+
+std::string distribution_json(const SphericalFitResult& fit, const DistributionInfo& info) {
+  nlohmann::ordered_json j;
+  j["format"] = "haze distribution";
+  j["version"] = 1;
+  j["kind"] = "light_distribution";
+  j["source"] = {{"file", info.source_file}, {"format", info.source_format}};
+  j["form"] = "spherical";
+  j["definition"] =
+      "radiant intensity I * D(w), D = sum_{l=0..N} sum_{m=-l..l} a_lm Y_lm(gamma, C), "
+      "Y_lm = S_l^|m|(cos gamma) * (cos(m C) for m >= 0, sin(|m| C) for m < 0), S_l^m the Schmidt "
+      "semi-normalised associated Legendre functions (S_l^0 = P_l, no Condon-Shortley phase); gamma, C "
+      "the type C angles of the light frame: gamma from the light's axis, C from its c0 direction (the C = 0 "
+      "plane), C = 90 deg at c0 x axis; spherical_a lists a_00, a_1-1, a_10, a_11, a_2-2, ... "
+      "(index l^2 + l + m); a_00 = 1, flux = 4 pi I";
+  j["intensity"] = {{"candela", fit.scale},
+                    {"watt_per_sr", fit.scale / luminous_efficacy_lm_per_w},
+                    {"luminous_efficacy_lm_per_w", luminous_efficacy_lm_per_w},
+                    {"flux_lm", 4 * std::numbers::pi * fit.scale},
+                    {"peak_candela", info.peak_candela}};
+  j["photometric_type"] = info.photometric_type;
+  j["degree"] = fit.degree;
+  j["spherical_a"] = fit.shape.coefficients();
+  j["asymmetry"] = info.asymmetry;
+  j["fit"] = {{"met_tolerance", fit.met_tolerance},
+              {"tolerance", info.options.tolerance},
+              {"min_tolerance", info.options.min_tolerance},
+              {"max_degree", std::min(info.options.max_order, max_spherical_degree)},
+              {"forced_degree", info.options.order},
+              {"rms_error", fit.rms_error},
+              {"max_error", fit.max_error},
+              {"max_error_at_deg", {{"C", fit.max_error_c_deg}, {"gamma", fit.max_error_gamma_deg}}},
+              {"flux_error", fit.flux_error},
+              {"min_over_peak", fit.min_over_peak},
+              {"min_over_peak_before_lift", fit.min_before_lift},
+              {"degrees_tried", fit.degrees_tried},
+              {"seconds", info.seconds}};
+  if (const FitResult* a = info.alternative)
+    j["alternative"] = {{"form", a->compact ? "compact" : "legendre"},
+                        {"order", a->order},
+                        {"met_tolerance", a->met_tolerance},
+                        {"rms_error_of_average", a->rms_error}};
   return j.dump(1) + "\n";
 }
 

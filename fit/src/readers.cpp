@@ -80,6 +80,72 @@ void unfold(Photometry& p, Symmetry sym, const std::vector<double>& c_stored,
   }
 }
 
+// Mirrors a list of angles from 0 to 90 about 0 (−90 … 90), and the matching values.
+void mirror_about_zero(std::vector<double>& angles, std::vector<std::size_t>& source) {
+  source.clear();
+  std::vector<double> out;
+  if (angles.front() == 0) {
+    for (std::size_t k = angles.size() - 1; k >= 1; --k) {
+      out.push_back(-angles[k]);
+      source.push_back(k);
+    }
+  }
+  for (std::size_t k = 0; k < angles.size(); ++k) {
+    out.push_back(angles[k]);
+    source.push_back(k);
+  }
+  angles = out;
+}
+
+// A type B or A table (cd[H][V], both angle lists in [−90, 90]) as the native grid of
+// profile.hpp: plane angle C' (V for B, H for A, taken mod 360), polar angle γ' = 90° − (H for
+// B, V for A), the planes behind the luminaire (90° < C' < 270°) filled with zeros at the
+// spacing of the last measured planes and marked unmeasured.
+void convert_type_ab(Photometry& p, PhotometricType type, std::vector<double> h, std::vector<double> v,
+                     const std::vector<std::vector<double>>& cd) {
+  p.type = type;
+  p.symmetry = Symmetry::none;
+  std::vector<std::size_t> hs, vs;
+  const bool mirror_h = h.front() == 0, mirror_v = v.front() == 0;
+  mirror_about_zero(h, hs);
+  mirror_about_zero(v, vs);
+  if (mirror_h) p.notes.push_back("horizontal angles 0-90 mirrored about H = 0 (lateral symmetry)");
+  if (mirror_v) p.notes.push_back("vertical angles 0-90 mirrored about V = 0");
+  const bool b = type == PhotometricType::b;
+  const std::vector<double>& plane = b ? v : h;  // C'
+  const std::vector<double>& polar = b ? h : v;  // 90 − γ'
+  // γ' ascending = polar angle descending.
+  p.gamma_deg.clear();
+  for (std::size_t k = polar.size(); k-- > 0;) p.gamma_deg.push_back(90.0 - polar[k]);
+  std::vector<std::pair<double, std::vector<double>>> planes;
+  for (std::size_t i = 0; i < plane.size(); ++i) {
+    std::vector<double> values;
+    for (std::size_t k = polar.size(); k-- > 0;) {
+      const std::size_t hi = b ? hs[k] : hs[i], vi = b ? vs[i] : vs[k];
+      values.push_back(cd[hi][vi]);
+    }
+    double c = plane[i] < 0 ? plane[i] + 360.0 : plane[i];
+    if (c >= 360.0) c -= 360.0;
+    planes.emplace_back(c, std::move(values));
+  }
+  std::sort(planes.begin(), planes.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  // The measured planes run 0..90 and 270..360 (the −90 plane at 270); behind, zeros.
+  const double step = plane[plane.size() - 1] - plane[plane.size() - 2];
+  p.c_deg.clear();
+  p.intensity_cd.clear();
+  p.plane_measured.clear();
+  auto add = [&](double c, std::vector<double> values, char measured) {
+    p.c_deg.push_back(c);
+    p.intensity_cd.push_back(std::move(values));
+    p.plane_measured.push_back(measured);
+  };
+  std::size_t k = 0;
+  for (; k < planes.size() && planes[k].first <= 90.0; ++k) add(planes[k].first, planes[k].second, 1);
+  const int fill = std::max(1, static_cast<int>(std::ceil(180.0 / step - 1e-9)));
+  for (int f = 1; f < fill; ++f) add(90.0 + 180.0 * f / fill, std::vector<double>(polar.size(), 0.0), 0);
+  for (; k < planes.size(); ++k) add(planes[k].first, planes[k].second, 1);
+}
+
 // Reads `count` strictly increasing angles in [lo, hi] from the token stream.
 std::vector<double> read_angles(TextScanner& s, long count, const std::string& what, double lo, double hi,
                                 std::vector<Token>* tokens, bool comma_separates, bool decimal_comma) {
@@ -221,9 +287,7 @@ Photometry parse_ies(std::string_view text, const std::string& file, double tilt
   const Token type_t = s.next_token(comma);
   const auto type = to_integer(type_t.text);
   if (!type || *type < 1 || *type > 3) s.fail(type_t, "photometric type 1 (C), 2 (B) or 3 (A)");
-  if (*type != 1)
-    s.fail(type_t, std::string("photometric type 1 (type C); type ") + (*type == 2 ? "B" : "A") +
-                       " files are not supported, convert them to type C");
+  const bool type_c = *type == 1;
   const Token units_t = s.next_token(comma);
   const auto units = to_integer(units_t.text);
   if (!units || (*units != 1 && *units != 2)) s.fail(units_t, "units type 1 (feet) or 2 (meters)");
@@ -238,6 +302,34 @@ Photometry parse_ies(std::string_view text, const std::string& file, double tilt
   detail::expect_number(s, "input watts", comma);
 
   std::vector<Token> vtok, htok;
+  if (!type_c) {
+    // Types B and A: both angle lists within [-90, 90], each from -90 or 0 (mirrored) to 90.
+    const std::vector<double> v = read_angles(s, *n_vertical, "vertical angle", -90, 90, &vtok, comma, false);
+    const std::vector<double> h = read_angles(s, *n_horizontal, "horizontal angle", -90, 90, &htok, comma, false);
+    const char* tname = *type == 2 ? "B" : "A";
+    if (v.front() != -90 && v.front() != 0)
+      s.fail(vtok.front(), std::string("first vertical angle -90 or 0 (type ") + tname + ")");
+    if (v.back() != 90) s.fail(vtok.back(), std::string("last vertical angle 90 (type ") + tname + ")");
+    if (h.front() != -90 && h.front() != 0)
+      s.fail(htok.front(), std::string("first horizontal angle -90 or 0 (type ") + tname + ")");
+    if (h.back() != 90) s.fail(htok.back(), std::string("last horizontal angle 90 (type ") + tname + ")");
+    if (h.size() < 2 || v.size() < 2)
+      s.fail(h.size() < 2 ? htok.back() : vtok.back(), std::string("at least 2 horizontal and 2 vertical angles (type ") + tname + ")");
+    const double scale = multiplier * ballast * (version < 2002 ? *factor2 : 1.0) * tilt_factor;
+    std::vector<std::vector<double>> cd(h.size(), std::vector<double>(v.size()));  // [H][V]
+    for (auto& row : cd)
+      for (double& x : row) {
+        const Token t = s.next_token(comma);
+        const auto c = to_number(t.text);
+        if (!c || *c < 0) s.fail(t, "candela value (number >= 0)");
+        x = *c * scale;
+      }
+    const Token rest = s.next_token(comma);
+    if (!rest.at_end()) s.fail(rest, "end of file after " + std::to_string(h.size() * v.size()) + " candela values");
+    p.lamp_flux_lm = *lumens > 0 ? *lumens * static_cast<double>(*lamps) : -1;
+    convert_type_ab(p, *type == 2 ? PhotometricType::b : PhotometricType::a, h, v, cd);
+    return p;
+  }
   p.gamma_deg = read_angles(s, *n_vertical, "vertical angle", 0, 180, &vtok, comma, false);
   const std::vector<double> h = read_angles(s, *n_horizontal, "horizontal angle", 0, 360, &htok, comma, false);
   if (p.gamma_deg.front() != 0 && p.gamma_deg.front() != 90)

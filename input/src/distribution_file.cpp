@@ -89,6 +89,30 @@ DistributionFile parse_distribution_file(std::string_view bytes, const std::stri
     read_intensity(j, path, d);
     return d;
   }
+  if (!d.phase && j.contains("form") && j["form"] == "spherical") {
+    // {"degree": N, "spherical_a": [(N + 1)² numbers]}
+    if (!j.contains("degree") || !j["degree"].is_number_integer() || j["degree"].get<long long>() < 0 ||
+        j["degree"].get<long long>() > max_spherical_degree)
+      throw ParseError(path, 0, 0, "expected \"degree\": an integer in [0, " + std::to_string(max_spherical_degree) +
+                                       "] in a spherical file got " +
+                                       (j.contains("degree") ? "'" + quote_for_message(j["degree"].dump()) + "'" : std::string("none")));
+    const int n = static_cast<int>(j["degree"].get<long long>());
+    const std::size_t want = static_cast<std::size_t>(n + 1) * static_cast<std::size_t>(n + 1);
+    if (!j.contains("spherical_a") || !j["spherical_a"].is_array() || j["spherical_a"].size() != want)
+      throw ParseError(path, 0, 0, "expected \"spherical_a\": an array of " + std::to_string(want) +
+                                       " numbers ((degree + 1)^2) got " +
+                                       (j.contains("spherical_a") && j["spherical_a"].is_array()
+                                            ? std::to_string(j["spherical_a"].size()) + " values"
+                                            : std::string("none")));
+    for (const auto& v : j["spherical_a"]) {
+      if (!v.is_number())
+        throw ParseError(path, 0, 0, "expected numbers in \"spherical_a\" got '" + quote_for_message(v.dump()) + "'");
+      d.spherical.push_back(v.get<double>());
+    }
+    d.spherical_degree = n;
+    read_intensity(j, path, d);
+    return d;
+  }
   const char* key = d.phase ? "legendre_a" : "legendre_b";
   if (!j.contains(key) || !j[key].is_array() || j[key].empty())
     throw ParseError(path, 0, 0, std::string("expected a non-empty array \"") + key + "\" got none");
@@ -109,6 +133,8 @@ DistributionFile parse_distribution_file(std::string_view bytes, const std::stri
 }
 
 airlight::PiecewiseCosine to_piecewise_cosine(const DistributionFile& d) {
+  if (d.spherical_degree >= 0)
+    throw std::invalid_argument("to_piecewise_cosine: a spherical (asymmetric) distribution; use to_spherical_harmonics");
   if (d.pieces.empty()) return airlight::PiecewiseCosine(to_cosine_polynomial(d));
   std::vector<airlight::CosinePiece> pieces;
   for (const DistributionFile::Piece& p : d.pieces)
@@ -119,7 +145,21 @@ airlight::PiecewiseCosine to_piecewise_cosine(const DistributionFile& d) {
 airlight::CosinePolynomial to_cosine_polynomial(const DistributionFile& d) {
   if (!d.pieces.empty())
     throw std::invalid_argument("to_cosine_polynomial: a compact (piecewise) distribution; use to_piecewise_cosine");
+  if (d.spherical_degree >= 0)
+    throw std::invalid_argument("to_cosine_polynomial: a spherical (asymmetric) distribution; use to_spherical_harmonics");
   return d.phase ? airlight::phase::legendre(d.legendre) : airlight::distribution::legendre(d.legendre);
+}
+
+}  // namespace haze::input
+
+namespace haze::input {
+
+airlight::SphericalHarmonics to_spherical_harmonics(const DistributionFile& d) {
+  if (d.phase) throw std::invalid_argument("to_spherical_harmonics: a phase function");
+  if (!d.pieces.empty())
+    throw std::invalid_argument("to_spherical_harmonics: a compact (piecewise) distribution");
+  if (d.spherical_degree >= 0) return airlight::SphericalHarmonics::from_coefficients(d.spherical);
+  return airlight::SphericalHarmonics::zonal(d.legendre);
 }
 
 }  // namespace haze::input

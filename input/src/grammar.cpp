@@ -38,7 +38,17 @@ std::optional<DistributionFile> fit_file(Reader& reader, const Value& v, const s
     return std::nullopt;
   }
   try {
-    return parse_distribution_file(text, shown, phase ? DistributionKind::phase : DistributionKind::light);
+    DistributionFile d = parse_distribution_file(text, shown, phase ? DistributionKind::phase : DistributionKind::light);
+    if (d.spherical_degree >= 0) {
+      // Written by haze fit --form spherical (or auto on an asymmetric profile); the render path
+      // does not take asymmetric distributions yet.
+      reader.error(v.position(), path + ": \"" + shown +
+                                     "\" is a spherical (asymmetric) distribution, which scenes do not support yet; "
+                                     "expected a legendre or compact file (haze fit --form legendre, compact or auto "
+                                     "--asymmetry-warning 1)");
+      return std::nullopt;
+    }
+    return d;
   } catch (const ParseError& e) {
     const bool at = e.line() > 0;  // none for a missing or malformed field
     reader.error(v.position(), path + ": cannot read \"" + shown + "\"" +

@@ -193,12 +193,15 @@ TEST(MalformedIes, ExactMessages) {
             "its data into the profile with TILT=INCLUDE) got 'lamp.tlt'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 x 1 1 1 0 0 0\n"),
             "bad.ies:4:8: error: expected number of vertical angles (integer >= 2) got 'x'");
-  EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 2 1 0 0 0\n"),
-            "bad.ies:4:12: error: expected photometric type 1 (type C); type B files are not supported, convert "
-            "them to type C got '2'");
-  EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 3 1 0 0 0\n"),
-            "bad.ies:4:12: error: expected photometric type 1 (type C); type A files are not supported, convert "
-            "them to type C got '3'");
+  EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 4 1 0 0 0\n"),
+            "bad.ies:4:12: error: expected photometric type 1 (C), 2 (B) or 3 (A) got '4'");
+  // Types B and A (converted to the light frame, test_spherical_fit.cpp): their angle ranges.
+  EXPECT_EQ(ies_error(good_head + "1 -1 1 3 2 2 1 0 0 0\n1 1 10\n10 45 90\n0 90\n1 2 3 4 5 6\n"),
+            "bad.ies:6:1: error: expected first vertical angle -90 or 0 (type B) got '10'");
+  EXPECT_EQ(ies_error(good_head + "1 -1 1 3 2 3 1 0 0 0\n1 1 10\n-90 0 90\n0 80\n1 2 3 4 5 6\n"),
+            "bad.ies:7:3: error: expected last horizontal angle 90 (type A) got '80'");
+  EXPECT_EQ(ies_error(good_head + "1 -1 1 3 2 2 1 0 0 0\n1 1 10\n-90 0 100\n0 90\n1 2 3 4 5 6\n"),
+            "bad.ies:6:7: error: expected vertical angle in [-90, 90] got '100'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 1 1 0 0 0\n1 1 10\n0 45 30\n0\n1 2 3\n"),
             "bad.ies:6:6: error: expected vertical angle greater than the previous one (45) got '30'");
   EXPECT_EQ(ies_error(good_head + "1 -1 1 3 1 1 1 0 0 0\n1 1 10\n0 45 90\n0\n1 -2 3\n"),

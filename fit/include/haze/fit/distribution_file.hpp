@@ -14,6 +14,15 @@
 //   and K = 683 lm/W (the efficacy at 555 nm, the definition of the candela; a white source has
 //   a lower efficacy, so watt_per_sr is the radiant intensity of a 555 nm source that looks as
 //   bright). The flux is 4π·I·b_0.
+//   "spherical" (asymmetric profiles, all C-planes): "degree": N and "spherical_a": the (N+1)²
+//   real spherical-harmonic coefficients a_{l,m} of D(ω) = Σ a_{l,m} Y_l^m(γ, C) in the order
+//   a_00, a_1−1, a_10, a_11, a_2−2, ... (index l² + l + m), a_00 = 1, with
+//   Y_l^m = S_l^|m|(cos γ)·cos(mC) for m ≥ 0 and S_l^|m|(cos γ)·sin(|m|C) for m < 0, S the
+//   Schmidt semi-normalised associated Legendre functions (S_l^0 = P_l; airlight/spherical.hpp).
+//   γ and C are type C angles in the light's frame: γ from the light's axis, C from its C = 0
+//   direction ("c0" of a scene light), C = 90° at c0 × axis (counter-clockwise seen from behind
+//   the light). Type B and A files are converted to this frame (fit/profile.hpp); the file
+//   records "photometric_type". Intensity as in the other forms; flux 4π·I.
 // Phase ("kind": "phase_function"): Φ(μ) = (1/4π) Σ_n a_n P_n(μ), a_0 = 1 (paper eq. 11).
 //
 // Both record the source file and format, the order, and the fit's errors (relative to the
@@ -25,6 +34,7 @@
 #include "haze/airlight/piecewise.hpp"
 #include "haze/fit/fit.hpp"
 #include "haze/fit/profile.hpp"
+#include "haze/fit/spherical_fit.hpp"
 #include "haze/input/distribution_file.hpp"
 #include "haze/input/limits.hpp"
 
@@ -45,10 +55,15 @@ struct DistributionInfo {
   // The other form's fit when both were made (haze fit --form auto), recorded under
   // "alternative" for the comparison of term counts; null otherwise.
   const FitResult* alternative = nullptr;
+  // "C", "B" or "A": the file's photometric type (spherical form).
+  std::string photometric_type = "C";
 };
 
 // The JSON text of the file (pretty-printed, ending in '\n').
 std::string distribution_json(const FitResult& fit, const DistributionInfo& info);
+// The same for the spherical form (info.alternative, when set, is the symmetric fit of the
+// azimuthal average that --form auto did not choose).
+std::string distribution_json(const SphericalFitResult& fit, const DistributionInfo& info);
 
 // Writes `text` to `path` through a temporary file in the same directory and a rename, so that
 // a reader never sees a half-written file. Throws std::runtime_error with the path and the

@@ -25,6 +25,21 @@ enum class Symmetry {
   none,          // C 0–360 (a grid short of 360° wraps round to C = 0)
 };
 
+// The photometric type of the file's angles (IES LM-63 field "photometric type"; EULUMDAT and
+// CSV are type C).
+//  - C: planes C about the luminaire's axis (γ = 0, the nadir), the light frame itself.
+//  - B (floodlights): lateral angle H and vertical angle V, the direction
+//      sin H · x + cos H (cos V · z + sin V · y)
+//    in the light frame, whose axis z is the photometric axis (H = V = 0), x (C = 0) the
+//    direction H = +90° and y (C = 90°) the direction V = +90°. The grid is kept about the
+//    polar axis x: plane angle C' = V (periodic; the planes behind the luminaire, |V| > 90°,
+//    implied zero) and polar angle γ' = 90° − H.
+//  - A: the direction sin V · y + cos V (cos H · z + sin H · x); polar axis y, C' = H,
+//    γ' = 90° − V.
+// A file of type B or A that starts its horizontal (vertical) angles at 0 is mirrored about
+// H = 0 (V = 0).
+enum class PhotometricType { c, b, a };
+
 // Human-readable name of a Symmetry ("rotational", "quadrant", ...).
 const char* symmetry_name(Symmetry s);
 
@@ -37,6 +52,11 @@ struct Photometry {
   std::string format;
   // The symmetry the file declared (or implied by its angle ranges).
   Symmetry symmetry = Symmetry::rotational;
+  // Type C unless an IES file says otherwise. For types B and A, c_deg and gamma_deg below are
+  // the native grid's C' and γ' (see PhotometricType), and plane_measured marks the planes
+  // that were in the file (the others, behind the luminaire, are implied zeros).
+  PhotometricType type = PhotometricType::c;
+  std::vector<char> plane_measured;  // empty: every plane was in the file
   // C angles in degrees, strictly increasing in [0, 360), after unfolding the symmetry. One entry
   // (0) for a rotationally symmetric profile. The grid is periodic: the last plane is followed by
   // the first at C + 360°.

@@ -7,6 +7,7 @@
 
 #include "haze/airlight/cosine_polynomial.hpp"
 #include "haze/airlight/piecewise.hpp"
+#include "haze/airlight/spherical.hpp"
 
 namespace haze::input {
 
@@ -21,6 +22,11 @@ struct DistributionFile {
     std::vector<double> legendre;
   };
   std::vector<Piece> pieces;
+  // Spherical form ("form": "spherical"): the real spherical-harmonic coefficients a_{l,m} in
+  // airlight::SphericalHarmonics' order ((degree + 1)² values, a_00 = 1), `legendre` and `pieces`
+  // empty; spherical_degree = −1 for the other forms.
+  int spherical_degree = -1;
+  std::vector<double> spherical;
   double watt_per_sr = 0;
   double candela = 0;
 };
@@ -37,10 +43,18 @@ DistributionFile parse_distribution_file(std::string_view bytes, const std::stri
 // The file's function as an airlight CosinePolynomial: D(ς) = Σ b_n P_n for a light (scale by
 // watt_per_sr for the intensity), Φ(μ) with its 1/(4π) included (c_n = a_n/(4π)) for a phase
 // function.
-// Throws std::invalid_argument for a compact (piecewise) file: use to_piecewise_cosine.
+// Throws std::invalid_argument for a compact (piecewise) or spherical file: use
+// to_piecewise_cosine or to_spherical_harmonics.
 airlight::CosinePolynomial to_cosine_polynomial(const DistributionFile& d);
 // Either form as an airlight PiecewiseCosine (one piece on [−1, 1] for the full-range form).
-// Throws std::invalid_argument for pieces that overlap.
+// Throws std::invalid_argument for pieces that overlap, or for a spherical file.
 airlight::PiecewiseCosine to_piecewise_cosine(const DistributionFile& d);
+// A light file as a spherical-harmonic distribution in the light frame (axis + C = 0 plane):
+// the spherical form as it is, the legendre form as its zonal expansion (a_{l,0} = b_l). Throws
+// std::invalid_argument for a compact file or a phase function.
+airlight::SphericalHarmonics to_spherical_harmonics(const DistributionFile& d);
+
+// Highest degree of a spherical file.
+inline constexpr int max_spherical_degree = 64;
 
 }  // namespace haze::input
