@@ -37,10 +37,6 @@ int run_spherical(const Options& o, const haze::fit::Photometry& p, haze::fit::D
     std::fprintf(stderr, "haze fit: error: --robust is not supported by the spherical form\n");
     return haze::cli::exit_usage;
   }
-  if (!o.plot.empty()) {
-    std::fprintf(stderr, "haze fit: error: --plot is not available for the spherical form yet\n");
-    return haze::cli::exit_usage;
-  }
   const SphereGrid grid = sphere_grid(p);
   double peak = 0;
   for (const auto& plane : grid.value)
@@ -57,6 +53,7 @@ int run_spherical(const Options& o, const haze::fit::Photometry& p, haze::fit::D
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {
     write_file_atomically(o.output, distribution_json(fit, info));
+    if (!o.plot.empty()) write_spherical_plot(o.plot, grid, fit, o.profile);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "haze fit: error: %s\n", e.what());
     return haze::cli::exit_failure;

@@ -263,8 +263,23 @@ TEST(SphericalFit, CliAutoChoosesTheSphericalFormForAsymmetricData) {
     }
   }
   const std::string out = ::testing::TempDir() + "haze_known_asym.json";
-  const RunResult r = run_fit(ies + " -o " + out + " --form auto --tol 1e-6");
+  const std::string png = ::testing::TempDir() + "haze_known_asym.png";
+  std::remove(png.c_str());
+  const RunResult r = run_fit(ies + " -o " + out + " --form auto --tol 1e-6 --plot " + png);
   ASSERT_EQ(r.status, 0) << r.err;
+  {
+    // The plot: a PNG of 1700 × 900 pixels (IHDR width and height, big-endian).
+    std::ifstream in(png, std::ios::binary);
+    std::string head(24, '\0');
+    in.read(head.data(), 24);
+    ASSERT_EQ(head.substr(1, 3), "PNG");
+    auto be32 = [&](int at) {
+      return (static_cast<unsigned char>(head[at]) << 24) | (static_cast<unsigned char>(head[at + 1]) << 16) |
+             (static_cast<unsigned char>(head[at + 2]) << 8) | static_cast<unsigned char>(head[at + 3]);
+    };
+    EXPECT_EQ(be32(16), 1700);
+    EXPECT_EQ(be32(20), 900);
+  }
   EXPECT_NE(r.out.find("spherical degree 4"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("above --asymmetry-warning 10%: fitting every C-plane"), std::string::npos) << r.err;
   const hf::DistributionFile d = hf::read_distribution_file(out);
