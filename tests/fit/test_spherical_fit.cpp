@@ -185,6 +185,26 @@ TEST(SphericalFit, TypeBFitIsEvaluatedInTheLightFrame) {
   EXPECT_LE(std::abs(r.flux_error), 1e-12);
 }
 
+TEST(SphericalFit, EverySymmetryFormGivesTheSameFit) {
+  // tests/fit/data holds one quadrant-symmetric luminaire in every IES LM-63 horizontal range
+  // (0-90, 0-180, 90-270, 0-345 wrapping, 0-360 with the closing plane) and every EULUMDAT Isym
+  // (0, 2, 3, 4): unfolded, they are the same grid, so the spherical fits must agree.
+  const std::string dir = std::string(HAZE_TEST_DATA_DIR) + "/fit/data/";
+  hf::FitOptions o;
+  o.order = 6;
+  const hf::SphericalFitResult ref = hf::fit_spherical(hf::sphere_grid(hf::read_profile(dir + "ies_2019_full360.ies")), o);
+  EXPECT_GT(ref.shape.coefficient(2, 2), 0.05);  // the cos 2C factor is in the fit
+  for (const char* f : {"ies_1991_quadrant.ies", "ies_1995_bilateral90.ies", "ies_2002_bilateral0_crlf.ies",
+                        "ies_2002_wrap345.ies", "ldt_isym0.ldt", "ldt_isym2.ldt", "ldt_isym3.ldt", "ldt_isym4.ldt"}) {
+    const hf::SphericalFitResult r = hf::fit_spherical(hf::sphere_grid(hf::read_profile(dir + f)), o);
+    ASSERT_EQ(r.shape.coefficients().size(), ref.shape.coefficients().size()) << f;
+    for (std::size_t k = 0; k < ref.shape.coefficients().size(); ++k)
+      EXPECT_NEAR(r.shape.coefficients()[k], ref.shape.coefficients()[k], 1e-9) << f << " " << k;
+    EXPECT_NEAR(r.scale, ref.scale, 1e-9 * ref.scale) << f;
+    EXPECT_NEAR(r.rms_error, ref.rms_error, 1e-9) << f;
+  }
+}
+
 TEST(SphericalFit, DistributionFileRoundTrip) {
   hf::FitOptions o;
   o.order = 4;
