@@ -87,6 +87,19 @@ TEST(SceneLimits, PolynomialOrder) {
   fs::remove_all(dir);
 }
 
+TEST(SceneLimits, SphericalDistributionFilesAreRefusedWithTheReason) {
+  // haze fit --form spherical writes asymmetric lights, which the render path does not take yet.
+  const fs::path dir = temp_dir();
+  std::ofstream(dir / "s.json") << R"({"kind": "light_distribution", "form": "spherical", "intensity": )"
+                                   R"({"watt_per_sr": 1}, "degree": 1, "spherical_a": [1, 0, 0.5, 0]})";
+  const std::string f = error_of("[[light]]\ndistribution = {file = \"s.json\"}\n", dir);
+  EXPECT_EQ(f.substr(0, f.find('\n')),
+            "s.toml:2:24: error: light[0].distribution.file: \"" + (dir / "s.json").string() +
+                "\" is a spherical (asymmetric) distribution, which scenes do not support yet; expected a legendre "
+                "or compact file (haze fit --form legendre, compact or auto --asymmetry-warning 1)");
+  fs::remove_all(dir);
+}
+
 TEST(SceneLimits, FileSizes) {
   const fs::path dir = temp_dir();
   // Scene file above 64 MiB.
