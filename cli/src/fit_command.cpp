@@ -61,10 +61,21 @@ int run_spherical(const Options& o, const haze::fit::Photometry& p, haze::fit::D
   if (!fit.met_tolerance && o.fit.order < 0)
     std::fprintf(stderr, "haze fit: warning: %s: tolerance %g not met up to degree %d\n", o.profile.c_str(),
                  o.fit.tolerance, fit.degree);
-  std::printf("%s: spherical degree %d (type %s, asymmetry %.1f%%), rms %.3g%%, max %.3g%% of peak at C=%g gamma=%g, "
+  // Where the largest error is, in the file's own angles.
+  char where[96];
+  {
+    const double c = fit.max_error_c_deg > 180 ? fit.max_error_c_deg - 360 : fit.max_error_c_deg;
+    const double polar = 90 - fit.max_error_gamma_deg;
+    if (p.type == PhotometricType::b) std::snprintf(where, sizeof where, "H=%g V=%g", polar, c);
+    else if (p.type == PhotometricType::a) std::snprintf(where, sizeof where, "H=%g V=%g", c, polar);
+    else std::snprintf(where, sizeof where, "C=%g gamma=%g", fit.max_error_c_deg, fit.max_error_gamma_deg);
+  }
+  char asym[48] = "";
+  if (info.asymmetry >= 0) std::snprintf(asym, sizeof asym, ", asymmetry %.1f%%", 100 * info.asymmetry);
+  std::printf("%s: spherical degree %d (type %s%s), rms %.3g%%, max %.3g%% of peak at %s, "
               "flux error %.1e, min/peak %.1e (before lift %.1e), %.3f s -> %s\n",
-              o.profile.c_str(), fit.degree, info.photometric_type.c_str(), 100 * info.asymmetry, 100 * fit.rms_error,
-              100 * fit.max_error, fit.max_error_c_deg, fit.max_error_gamma_deg, fit.flux_error, fit.min_over_peak,
+              o.profile.c_str(), fit.degree, info.photometric_type.c_str(), asym, 100 * fit.rms_error,
+              100 * fit.max_error, where, fit.flux_error, fit.min_over_peak,
               fit.min_before_lift, info.seconds, o.output.c_str());
   return haze::cli::exit_ok;
 }
@@ -100,7 +111,7 @@ int run(const Options& o) {
           return haze::cli::exit_failure;
         }
         spherical = true;
-        info.asymmetry = 1;
+        info.asymmetry = -1;  // not defined about another polar axis (written as null)
       } else if (o.form == "auto" && profile.asymmetry > o.asymmetry_warning) {
         spherical = true;
         std::fprintf(stderr,

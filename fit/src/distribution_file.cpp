@@ -113,7 +113,8 @@ std::string distribution_json(const SphericalFitResult& fit, const DistributionI
   j["photometric_type"] = info.photometric_type;
   j["degree"] = fit.degree;
   j["spherical_a"] = fit.shape.coefficients();
-  j["asymmetry"] = info.asymmetry;
+  if (info.asymmetry >= 0) j["asymmetry"] = info.asymmetry;
+  else j["asymmetry"] = nullptr;  // type B/A: no azimuthal average about the light's axis
   j["fit"] = {{"met_tolerance", fit.met_tolerance},
               {"tolerance", info.options.tolerance},
               {"min_tolerance", info.options.min_tolerance},

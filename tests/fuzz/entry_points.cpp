@@ -55,6 +55,13 @@ void distribution_file(std::string_view bytes) {
     } catch (const std::invalid_argument&) {
     }
   }
+  // A light file as a spherical-harmonic distribution (spherical and legendre forms), evaluated.
+  try {
+    const auto d = input::to_spherical_harmonics(input::parse_distribution_file(bytes, "fuzz.json"));
+    (void)d(haze::Vec3{0.3, -0.4, 0.5});
+  } catch (const input::ParseError&) {
+  } catch (const std::invalid_argument&) {
+  }
 }
 
 void airlight_query(std::string_view bytes) {

@@ -48,7 +48,7 @@ struct DistributionInfo {
   std::string source_file;   // as given on the command line
   std::string source_format; // Photometry::format, or "CSV phase table"
   bool phase = false;        // phase function (true) or light distribution
-  double asymmetry = 0;      // SymmetricProfile::asymmetry (light only)
+  double asymmetry = 0;      // SymmetricProfile::asymmetry (light only); < 0: not defined (type B/A, written as null)
   double peak_candela = 0;   // light: the profile's peak (cd)
   FitOptions options;
   double seconds = 0;        // run time of the fit
