@@ -51,9 +51,11 @@ struct LightFrame {
 //   q_{m+1}^m = sqrt(2m+1) x q_m^m,
 //   q_l^m = ((2l−1) x q_{l−1}^m − sqrt((l−1)² − m²) q_{l−2}^m) / sqrt(l² − m²).
 // |S_l^m| ≤ 1; q_m^m = sqrt(2 (2m−1)!!/(2m)!!) decreases only like m^{−1/4}, and the reduced
-// values peak at the poles (max |q| ≈ 1e12 at n = 64, overflow only near n ≈ 1500). The factor
-// sin^m γ is applied by the caller (as Re/Im (x + iy)^m), so nothing under- or overflows at the
-// poles, where S_l^m itself vanishes like sin^m γ. Error a few ulps times l (of S_l^m).
+// values peak at the poles (max |q| = 3.2e12 at n = 64, 3e207 at n = 1000; overflow near
+// n ≈ 1500). The factor sin^m γ is applied by the caller (as Re/Im of (x + iy)^m in the local
+// components), so nothing overflows at the poles; there the product may underflow to 0 where
+// S_l^m itself is below the double range. Measured against std::assoc_legendre up to n = 64:
+// |error of S_l^m| ≤ 1e-12 (test_spherical.cpp).
 void schmidt_legendre_reduced(int n, double x, std::span<double> out);
 
 // D(ω) = Σ_{l=0}^{N} Σ_{m=−l}^{l} a_{l,m} Y_l^m(ω), dimensionless, ω in the light frame.
@@ -124,8 +126,9 @@ struct CircleWorkspace {
 // (closed_form.hpp). Exact up to rounding (|error| a few ulps · sqrt(N) · max|D|): D sampled at
 // M = 2N + 2 equispaced θ and a discrete Fourier transform (derivation in spherical.cpp). Cost
 // (N + 1) evaluations of the even and odd parts, each O(N²) (side by side, even_odd_many), and
-// an O(N²) transform: O(N³), measured by `haze bench circle` (about 145 µs at N = 64, 21 µs at
-// 32, 1.4 µs at 8, against 1.2 µs, 0.5 µs and 0.25 µs for the zonal trig_coefficients).
+// an O(N²) transform: O(N³), measured by `haze bench circle` (145-235 µs at N = 64, 21-57 µs at
+// 32, 1.4-3 µs at 8 on a shared machine, against 1.2-1.8 µs, 0.5-1.1 µs and 0.25-0.36 µs for the
+// zonal trig_coefficients; docs/fit_asymmetric.md).
 void circle_coefficients(const SphericalHarmonics& d, Vec3 a, Vec3 b,
                          std::vector<std::complex<double>>& out, CircleWorkspace& ws);
 
