@@ -84,6 +84,79 @@ TEST(SphericalFit, ChoosesTheSmallestDegreeThatMeetsTheTolerance) {
   EXPECT_GT(hf::fit_spherical(hf::sphere_grid(known_photometry(800)), o).rms_error, 1e-3);
 }
 
+// Y_l^m(C, γ) from std::assoc_legendre (independent of airlight's recurrences).
+double y_lm(int l, int m, double c, double gamma) {
+  const int am = std::abs(m);
+  const double norm =
+      std::sqrt((am == 0 ? 1.0 : 2.0) * std::exp(std::lgamma(l - am + 1.0) - std::lgamma(l + am + 1.0)));
+  const double s = norm * std::assoc_legendre(l, am, std::cos(gamma));
+  return m >= 0 ? s * std::cos(m * c) : s * std::sin(am * c);
+}
+
+TEST(SphericalFit, UnevenPlanesMatchABruteForceLeastSquaresSolve) {
+  // Planes at uneven C couple different m in the grid's sums (the solver groups them); the
+  // result must be the weighted least-squares solution formed node by node, here by Gaussian
+  // elimination in long double on the full normal equations (data far from zero, so the
+  // non-negativity penalty stays inactive).
+  hf::Photometry p;
+  p.source_file = "uneven";
+  p.symmetry = hf::Symmetry::none;
+  p.c_deg = {0, 20, 50, 90, 130, 180, 200, 250, 290, 330};
+  for (int j = 0; j <= 18; ++j) p.gamma_deg.push_back(10.0 * j);
+  for (double c : p.c_deg) {
+    std::vector<double> plane;
+    for (double g : p.gamma_deg) {
+      const double cr = c * kDeg, gr = g * kDeg;
+      plane.push_back(100 * (2 + std::cos(gr) * (1 + 0.3 * std::sin(cr)) + 0.2 * std::cos(3 * cr) * std::pow(std::sin(gr), 2) +
+                             0.5 * std::exp(-g / 30)));
+    }
+    p.intensity_cd.push_back(plane);
+  }
+  const hf::SphereGrid g = hf::sphere_grid(p);
+  hf::FitOptions o;
+  o.order = 3;
+  const hf::SphericalFitResult r = hf::fit_spherical(g, o);
+  ASSERT_GT(r.min_before_lift, 0.0);
+  // Brute force: unknowns (l, m), 1 ≤ l ≤ 3; a_00 fixed to Σ w y / 4π.
+  std::vector<std::pair<int, int>> lm;
+  for (int l = 1; l <= 3; ++l)
+    for (int m = -l; m <= l; ++m) lm.emplace_back(l, m);
+  const std::size_t np = lm.size();
+  std::vector<std::vector<long double>> a(np, std::vector<long double>(np + 1, 0.0L));
+  long double flux = 0;
+  for (std::size_t i = 0; i < g.c_deg.size(); ++i)
+    for (std::size_t j = 0; j < g.gamma_deg.size(); ++j) flux += g.wc[i] * g.wg[j] * g.value[i][j];
+  const long double a00 = flux / (4 * kPi);
+  for (std::size_t i = 0; i < g.c_deg.size(); ++i)
+    for (std::size_t j = 0; j < g.gamma_deg.size(); ++j) {
+      const double c = g.c_deg[i] * kDeg, gm = g.gamma_deg[j] * kDeg, w = g.wc[i] * g.wg[j];
+      std::vector<long double> row(np);
+      for (std::size_t k = 0; k < np; ++k) row[k] = y_lm(lm[k].first, lm[k].second, c, gm);
+      for (std::size_t k = 0; k < np; ++k) {
+        for (std::size_t q = 0; q < np; ++q) a[k][q] += w * row[k] * row[q];
+        a[k][np] += w * row[k] * (g.value[i][j] - a00);
+      }
+    }
+  for (std::size_t k = 0; k < np; ++k)  // Gauss–Jordan with partial pivoting
+  {
+    std::size_t piv = k;
+    for (std::size_t q = k + 1; q < np; ++q)
+      if (std::fabs(a[q][k]) > std::fabs(a[piv][k])) piv = q;
+    std::swap(a[k], a[piv]);
+    for (std::size_t q = 0; q < np; ++q) {
+      if (q == k) continue;
+      const long double f = a[q][k] / a[k][k];
+      for (std::size_t t = k; t <= np; ++t) a[q][t] -= f * a[k][t];
+    }
+  }
+  EXPECT_NEAR(r.scale, static_cast<double>(a00), 1e-9 * r.scale);
+  for (std::size_t k = 0; k < np; ++k) {
+    const double want = static_cast<double>(a[k][np] / a[k][k]);
+    const double got = r.scale * r.shape.coefficient(lm[k].first, lm[k].second);
+    EXPECT_NEAR(got, want, 1e-9 * r.scale) << "l " << lm[k].first << " m " << lm[k].second;
+  }
+}
+
 TEST(SphericalFit, ForcedDegreeAboveTheGridThrows) {
   hf::Photometry p = known_photometry(1);
   p.gamma_deg.resize(10);  // 0 .. 22.5°, filled with zeros to 180° at the same spacing
