@@ -16,6 +16,7 @@
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 
 #include "haze/airlight/gauss_legendre.hpp"
 #include "haze/fit/symmetric.hpp"
@@ -266,6 +267,61 @@ Verify verification_grid(int n, int density) {
   return v;
 }
 
+// The minimum of D: the fine verification grid, then the 64 lowest grid local minima (8
+// neighbours, periodic in C) below 1e-3 of the peak, each refined by a compass search in (γ, C) from the grid
+// spacing down to 1e-7 of it, with the direct evaluator (so dips between grid points count).
+double refined_minimum(const std::vector<double>& coeff, int n, const Verify& v, std::vector<std::vector<double>>& d) {
+  evaluate_grid(coeff, n, v.st, v.tt, n, d);
+  const std::size_t nc = v.c_rad.size(), ng = v.g_rad.size();
+  double minimum = 1e300;
+  for (const auto& row : d)
+    for (double val : row) minimum = std::min(minimum, val);
+  const airlight::SphericalHarmonics sh = airlight::SphericalHarmonics::from_coefficients(coeff);
+  const double h0 = pi / static_cast<double>(ng - 1);
+  std::vector<std::tuple<double, std::size_t, std::size_t>> candidates;
+  for (std::size_t i = 0; i < nc; ++i)
+    for (std::size_t j = 0; j < ng; ++j) {
+      const double val = d[i][j];
+      if (val > 1e-3) continue;
+      bool local = true;
+      for (int di = -1; di <= 1 && local; ++di)
+        for (int dj = -1; dj <= 1; ++dj) {
+          if ((di == 0 && dj == 0) || (j == 0 && dj < 0) || (j + 1 == ng && dj > 0)) continue;
+          const std::size_t ii = (i + nc + static_cast<std::size_t>(di + 1) - 1) % nc;
+          if (d[ii][j + dj] < val) {
+            local = false;
+            break;
+          }
+        }
+      if (local) candidates.emplace_back(val, i, j);
+    }
+  // The 64 lowest local minima (a dark region has thousands of near-zero ones).
+  std::sort(candidates.begin(), candidates.end());
+  if (candidates.size() > 64) candidates.resize(64);
+  for (const auto& [val, i, j] : candidates) {
+    {
+      double gam = v.g_rad[j], cc = v.c_rad[i], best = val, h = h0;
+      while (h > 1e-7 * h0) {
+        bool moved = false;
+        for (const auto& [dg, dc] : {std::pair{h, 0.0}, std::pair{-h, 0.0}, std::pair{0.0, h}, std::pair{0.0, -h}}) {
+          const double g2 = std::clamp(gam + dg, 0.0, pi), c2 = cc + dc;
+          const double f = sh.at_angles(g2, c2);
+          if (f < best) {
+            best = f;
+            gam = g2;
+            cc = c2;
+            moved = true;
+            break;
+          }
+        }
+        if (!moved) h *= 0.5;
+      }
+      minimum = std::min(minimum, best);
+    }
+  }
+  return minimum;
+}
+
 struct Constrained {
   std::vector<double> a;  // relative to the peak, a_00 = s
   double min_before = 0, min_after = 0;
@@ -348,20 +404,13 @@ Constrained fit_degree(const Prepared& p, const SphereGrid& g, int n, double sto
     }
   }
   Constrained c;
-  evaluate_grid(coeff, n, fine.st, fine.tt, n, d);
-  minimum = 1e300;
-  for (const auto& row : d)
-    for (double val : row) minimum = std::min(minimum, val);
+  minimum = refined_minimum(coeff, n, fine, d);
   c.min_before = minimum;
   if (minimum < 0) {
     // Lift: D ← (D + |m|)·s/(s + |m|) keeps a_00 = s and the flux.
     const double f = p.s / (p.s - minimum);
     for (std::size_t k = 1; k < coeff.size(); ++k) coeff[k] *= f;
-    evaluate_grid(coeff, n, fine.st, fine.tt, n, d);
-    double after = 1e300;
-    for (const auto& row : d)
-      for (double val : row) after = std::min(after, val);
-    c.min_after = after;
+    c.min_after = refined_minimum(coeff, n, fine, d);
   } else {
     c.min_after = minimum;
   }

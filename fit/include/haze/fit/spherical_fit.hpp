@@ -24,8 +24,10 @@
 // piecewise quadratic; it is minimised by Newton steps with the current negative set (each step
 // a linear least-squares problem, solved exactly through its normal equations) and a
 // backtracking line search on F, for λ = 10⁴, 10⁶, 10⁸, 10¹⁰ in turn, until the minimum over
-// the grid is ≥ −1% of min_tolerance. Any dip left is removed by the flux-preserving lift
-// D ← (D + |m|)/(1 + |m|) (the pre-lift minimum is what the tolerance tests). The data term's
+// the grid is ≥ −1% of min_tolerance. The minimum m is then taken over the grid and the 64
+// lowest grid local minima refined by a compass search in (γ, C) (dips between grid points, which
+// the penalty does not see, are typically 10-100 times deeper than the grid's), and removed by
+// the flux-preserving lift D ← (D + |m|)/(1 + |m|); this pre-lift m is what min_tolerance tests. The data term's
 // Gram matrix factors on the product grid as (C sums) × (γ sums) and is block-diagonal in m
 // when the planes are uniform, so it costs O(N⁴) however many nodes the file has; the penalty
 // rows are added as a dense update (Cholesky, O(P³), P = (N+1)² − 1, plus O(K_neg P²)).
