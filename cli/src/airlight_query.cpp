@@ -83,12 +83,9 @@ al::PiecewiseCosine parse_distribution(const json& v) {
 }
 
 struct Query {
-  haze::Vec3 eye, dir, light_pos, axis{0, 0, 1};
+  haze::Vec3 eye, dir;
   double t0 = 0, t1 = std::numeric_limits<double>::infinity();
-  double intensity = 1, sigma_s = 0, sigma_a = 0;
-  al::PiecewiseCosine phase = al::phase::isotropic();
-  al::PiecewiseCosine distribution = al::distribution::isotropic();
-  std::string method = "closed-form";
+  haze::cli::SegmentSetup setup;
   json id;
 };
 
@@ -113,41 +110,8 @@ Query parse_query(const json& q) {
   }
   if (r.t0 < 0) throw QueryError("t0: must be ≥ 0");
   if (r.t1 < r.t0) throw QueryError("t1: must be ≥ t0 (or \"inf\")");
-
-  const json& light = q["light"];
-  if (!light.is_object()) throw QueryError("light: expected an object");
-  check_keys(light, "light", {"position", "axis", "intensity", "distribution"});
-  if (!light.contains("position")) throw QueryError("light: missing key 'position'");
-  r.light_pos = vec3(light["position"], "light.position");
-  if (light.contains("axis")) {
-    r.axis = vec3(light["axis"], "light.axis");
-    if (haze::length(r.axis) == 0) throw QueryError("light.axis: must not be the zero vector");
-    r.axis = haze::normalized(r.axis);
-  }
-  if (light.contains("intensity")) r.intensity = number(light["intensity"], "light.intensity");
-  if (r.intensity < 0) throw QueryError("light.intensity: must be ≥ 0");
-  if (light.contains("distribution")) r.distribution = parse_distribution(light["distribution"]);
-
-  const json& medium = q["medium"];
-  if (!medium.is_object()) throw QueryError("medium: expected an object");
-  check_keys(medium, "medium", {"sigma_s", "sigma_a", "phase"});
-  if (!medium.contains("sigma_s")) throw QueryError("medium: missing key 'sigma_s'");
-  r.sigma_s = number(medium["sigma_s"], "medium.sigma_s");
-  if (medium.contains("sigma_a")) r.sigma_a = number(medium["sigma_a"], "medium.sigma_a");
-  if (r.sigma_s < 0 || r.sigma_a < 0) throw QueryError("medium: sigma_s and sigma_a must be ≥ 0");
-  if (medium.contains("phase")) r.phase = parse_phase(medium["phase"]);
-
-  if (q.contains("method")) {
-    if (!q["method"].is_string()) throw QueryError("method: expected a string");
-    r.method = q["method"].get<std::string>();
-  }
-  if (q.contains("tol")) {
-    try {
-      r.method = haze::methods::with_tolerance(r.method, number(q["tol"], "tol"));
-    } catch (const std::invalid_argument& e) {
-      throw QueryError(std::string("tol: ") + e.what());
-    }
-  }
+  r.setup = haze::cli::parse_segment_setup(q["light"], q["medium"], q.contains("method") ? &q["method"] : nullptr,
+                                           q.contains("tol") ? &q["tol"] : nullptr);
   if (q.contains("id")) r.id = q["id"];
   return r;
 }
@@ -184,6 +148,62 @@ std::string query_error(long long line_no, std::string_view message, std::uint32
   return haze::input::format_error("<stdin>", {static_cast<std::uint32_t>(line_no), column}, message);
 }
 
+SegmentSetup parse_segment_setup(const json& light, const json& medium, const json* method, const json* tol) {
+  SegmentSetup r;
+  if (!light.is_object()) throw QueryError("light: expected an object");
+  check_keys(light, "light", {"position", "axis", "intensity", "distribution"});
+  if (!light.contains("position")) throw QueryError("light: missing key 'position'");
+  r.light_pos = vec3(light["position"], "light.position");
+  if (light.contains("axis")) {
+    r.axis = vec3(light["axis"], "light.axis");
+    if (haze::length(r.axis) == 0) throw QueryError("light.axis: must not be the zero vector");
+    r.axis = haze::normalized(r.axis);
+  }
+  if (light.contains("intensity")) r.intensity = number(light["intensity"], "light.intensity");
+  if (r.intensity < 0) throw QueryError("light.intensity: must be ≥ 0");
+  if (light.contains("distribution")) r.distribution = parse_distribution(light["distribution"]);
+
+  if (!medium.is_object()) throw QueryError("medium: expected an object");
+  check_keys(medium, "medium", {"sigma_s", "sigma_a", "phase"});
+  if (!medium.contains("sigma_s")) throw QueryError("medium: missing key 'sigma_s'");
+  r.sigma_s = number(medium["sigma_s"], "medium.sigma_s");
+  if (medium.contains("sigma_a")) r.sigma_a = number(medium["sigma_a"], "medium.sigma_a");
+  if (r.sigma_s < 0 || r.sigma_a < 0) throw QueryError("medium: sigma_s and sigma_a must be ≥ 0");
+  if (medium.contains("phase")) r.phase = parse_phase(medium["phase"]);
+
+  if (method) {
+    if (!method->is_string()) throw QueryError("method: expected a string");
+    r.method = method->get<std::string>();
+  }
+  if (tol) {
+    try {
+      r.method = haze::methods::with_tolerance(r.method, number(*tol, "tol"));
+    } catch (const std::invalid_argument& e) {
+      throw QueryError(std::string("tol: ") + e.what());
+    }
+  }
+  return r;
+}
+
+std::unique_ptr<airlight::PiecewiseMethod> make_segment_method(const std::string& name) {
+  try {
+    return haze::methods::make_piecewise_method(name);
+  } catch (const std::invalid_argument& e) {
+    throw QueryError(std::string("method: ") + e.what());
+  }
+}
+
+SegmentValue evaluate_segment(airlight::PiecewiseMethod& method, const SegmentSetup& s, Vec3 eye, Vec3 dir,
+                              double t0, double t1) {
+  const auto geometry = al::ray_light_geometry(eye, dir, s.light_pos, s.axis);
+  method.prepare(geometry, s.phase, s.distribution);
+  const double sigma_t = s.sigma_s + s.sigma_a;
+  const double scale = s.sigma_s * s.intensity;
+  const double a = method.evaluate(sigma_t, t0, t1);
+  const double bound = al::segment_bound(geometry, sigma_t, t0, t1, s.phase.max_abs(), s.distribution.max_abs());
+  return {scale * a, scale * bound};
+}
+
 AirlightQueries::AirlightQueries() = default;
 AirlightQueries::~AirlightQueries() = default;
 
@@ -199,26 +219,21 @@ nlohmann::ordered_json AirlightQueries::evaluate(std::string_view line, long lon
                        static_cast<std::uint32_t>(e.byte));
     }
     const Query query = parse_query(q);
-    auto& method = m_methods[query.method];
+    const SegmentSetup& setup = query.setup;
+    auto& method = m_methods[setup.method];
     if (!method) {
       try {
-        method = haze::methods::make_piecewise_method(query.method);
-      } catch (const std::invalid_argument& e) {
-        m_methods.erase(query.method);
-        throw QueryError(std::string("method: ") + e.what());
+        method = make_segment_method(setup.method);
+      } catch (...) {
+        m_methods.erase(setup.method);
+        throw;
       }
     }
-    const auto geometry = al::ray_light_geometry(query.eye, query.dir, query.light_pos, query.axis);
-    method->prepare(geometry, query.phase, query.distribution);
-    const double sigma_t = query.sigma_s + query.sigma_a;
-    const double scale = query.sigma_s * query.intensity;
-    const double a = method->evaluate(sigma_t, query.t0, query.t1);
-    const double bound = al::segment_bound(geometry, sigma_t, query.t0, query.t1,
-                                           query.phase.max_abs(), query.distribution.max_abs());
+    const SegmentValue v = evaluate_segment(*method, setup, query.eye, query.dir, query.t0, query.t1);
     if (!query.id.is_null()) out["id"] = query.id;
-    out["L"] = scale * a;
-    out["terms"] = query.phase.order() + query.distribution.order();
-    out["bound"] = scale * bound;
+    out["L"] = v.L;
+    out["terms"] = setup.phase.order() + setup.distribution.order();
+    out["bound"] = v.bound;
     out["method"] = method->name();
   } catch (const QueryError& e) {
     out = nlohmann::ordered_json::object();

@@ -3,10 +3,9 @@
 # that replays corpus/ and regressions/ through the same entry points (HAZE_TESTS, ctest).
 set(HAZE_FUZZ_TARGETS scene ies ldt csv_profile distribution_file airlight_query)
 
-add_library(haze_fuzz_entry_points STATIC entry_points.cpp ${PROJECT_SOURCE_DIR}/cli/src/airlight_query.cpp)
-target_include_directories(haze_fuzz_entry_points PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                           PRIVATE ${PROJECT_SOURCE_DIR}/cli/src)
-target_link_libraries(haze_fuzz_entry_points PUBLIC haze::renderer haze::fit haze::input haze::airlight
+add_library(haze_fuzz_entry_points STATIC entry_points.cpp)
+target_include_directories(haze_fuzz_entry_points PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(haze_fuzz_entry_points PUBLIC haze::query haze::renderer haze::fit haze::input haze::airlight
                       nlohmann_json::nlohmann_json)
 haze_target_defaults(haze_fuzz_entry_points)
 
