@@ -8,6 +8,14 @@ option(HAZE_TESTS "Build the GoogleTest suite (ctest)" ON)
 option(HAZE_FIT "Build haze fit (needs Ceres)" ON)
 option(HAZE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAZE_FUZZ "Build the libFuzzer harnesses tests/fuzz (clang; tools/fuzz builds and runs them)" OFF)
+option(HAZE_PYTHON "Build the Python module haze (python/; needs pybind11-dev)" ON)
+# The sanitizer and fuzzing builds never build (nor test) the Python module: an extension built
+# with -fsanitize=address cannot be loaded into Debian's uninstrumented python3 (ASan must be
+# the first library loaded), so tools/sanitize would fail on it.
+set(HAZE_BUILD_PYTHON ${HAZE_PYTHON})
+if(HAZE_SANITIZE OR HAZE_FUZZ)
+  set(HAZE_BUILD_PYTHON OFF)
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -81,6 +89,18 @@ endif()
 haze_require(Imath libopenexr-dev)
 haze_require(OpenEXR libopenexr-dev)
 find_package(Threads REQUIRED)
+if(HAZE_BUILD_PYTHON)
+  # Debian's python3, the one tools/setup gives numpy and pytest (not a pyenv or venv python3
+  # found first on PATH), unless -DPython3_EXECUTABLE=... names another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(NOT Python3_FOUND)
+    message(FATAL_ERROR "haze: Python 3 headers not found. Install the Debian package 'python3-dev' "
+                        "(or run tools/setup), or configure with -DHAZE_PYTHON=OFF.")
+  endif()
+endif()
 
 # OpenImageIO's packaged CMake config references OpenCV headers that are not
 # installed; its pkg-config file works (see README, "Dependencies").
@@ -124,6 +144,9 @@ if(HAZE_FIT)
   add_subdirectory(fit)
 endif()
 add_subdirectory(cli)
+if(HAZE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(HAZE_TESTS)
   enable_testing()
