@@ -26,3 +26,14 @@ if(HAZE_FIT)
   haze_module_tests(fit haze::fit nlohmann_json::nlohmann_json)
 endif()
 haze_module_tests(cli haze::airlight nlohmann_json::nlohmann_json)
+
+# The Python module's pytest suite (tests/python), only when the module is built (never in the
+# sanitizer build, see the top CMakeLists.txt). The .pyc files and pytest's cache stay out of
+# the source tree.
+if(HAZE_BUILD_PYTHON)
+  add_test(NAME python.pytest
+           COMMAND ${Python3_EXECUTABLE} -B -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HAZE_BINARY=$<TARGET_FILE:haze>;HAZE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 600)
+endif()
