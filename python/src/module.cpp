@@ -20,6 +20,14 @@
 #include <nlohmann/json.hpp>
 
 #include "airlight_query.hpp"
+#ifdef HAZE_PYTHON_FIT
+#include "haze/fit/distribution_file.hpp"
+#include "haze/fit/fit.hpp"
+#include "haze/fit/profile.hpp"
+#include "haze/fit/symmetric.hpp"
+#include "haze/input/distribution_file.hpp"
+#include "haze/input/parse_error.hpp"
+#endif
 #include "haze/images/image.hpp"
 #include "haze/input/files.hpp"
 #include "haze/input/grammar.hpp"
@@ -272,6 +280,82 @@ py::dict render(const PyScene& s, int spp, const std::string& method, const std:
   return out;
 }
 
+#ifdef HAZE_PYTHON_FIT
+// haze fit PROFILE --tol TOL [--order N] [--max-order M] [--phase], the Legendre form: the fitted
+// function (read back from the very file text haze fit writes) and the report.
+py::tuple fit(const std::string& profile_path, double tol, std::optional<int> order, int max_order, bool phase) {
+  namespace hf = haze::fit;
+  hf::DistributionInfo info;
+  info.source_file = profile_path;
+  info.phase = phase;
+  info.options.tolerance = tol;
+  if (order) info.options.order = *order;
+  info.options.max_order = max_order;
+  if (!(tol > 0)) throw Error("tol: expected a positive number");
+  if (max_order < 0 || max_order > hf::max_distribution_order || (order && (*order < 0 || *order > hf::max_distribution_order)))
+    throw Error("order, max_order: expected 0 to " + std::to_string(hf::max_distribution_order));
+  hf::SymmetricProfile profile;
+  std::vector<std::string> notes;
+  hf::FitResult result;
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    try {
+      if (phase) {
+        profile = hf::parse_phase_table(hf::read_file_bytes(profile_path), profile_path);
+        info.source_format = "CSV phase table";
+      } else {
+        const hf::Photometry p = hf::read_profile(profile_path);
+        notes = p.notes;
+        profile = hf::azimuthal_average(p);
+        info.source_format = p.format;
+        info.asymmetry = profile.asymmetry;
+      }
+    } catch (const haze::input::ParseError& e) {
+      throw Error(e.report());
+    } catch (const std::exception& e) {
+      throw Error(e.what());
+    }
+    double peak = 0;
+    for (double v : profile.value) peak = std::max(peak, v);
+    info.peak_candela = peak;
+    if (!(peak > 0)) throw Error(profile_path + ": the profile is zero everywhere");
+    if (info.options.order >= static_cast<int>(profile.theta_deg.size()))
+      throw Error(profile_path + ": --order " + std::to_string(info.options.order) + " needs more than the profile's " +
+                  std::to_string(profile.theta_deg.size()) + " angles");
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      result = hf::fit_legendre(profile, info.options);
+    } catch (const std::invalid_argument& e) {
+      throw Error(profile_path + ": " + e.what());
+    }
+    info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    text = hf::distribution_json(result, info);
+  }
+  const auto file = haze::input::parse_distribution_file(text, profile_path);
+  haze::input::Function f{haze::input::to_piecewise_cosine(file), "fit " + profile_path,
+                          phase ? -1.0 : file.watt_per_sr, false};
+  py::dict report;
+  report["order"] = result.order;
+  report["met_tolerance"] = result.met_tolerance;
+  report["rms_error"] = result.rms_error;
+  report["max_error"] = result.max_error;
+  report["rms_error_sphere"] = result.rms_error_sphere;
+  report["flux_error"] = result.flux_error;
+  report["min_over_peak"] = result.min_over_peak;
+  report["peak"] = result.peak;
+  report["legendre"] = result.legendre;
+  report["orders_tried"] = result.orders_tried;
+  report["seconds"] = info.seconds;
+  report["notes"] = notes;
+  report["theta_deg"] = py::array_t<double>(static_cast<py::ssize_t>(profile.theta_deg.size()), profile.theta_deg.data());
+  report["value"] = py::array_t<double>(static_cast<py::ssize_t>(profile.value.size()), profile.value.data());
+  report["json"] = text;
+  py::object fn = phase ? py::cast(PhaseFunction{{f}}) : py::cast(DistributionFunction{{f}});
+  return py::make_tuple(fn, report);
+}
+#endif
+
 }  // namespace
 
 PYBIND11_MODULE(haze, m) {
@@ -337,6 +421,13 @@ PYBIND11_MODULE(haze, m) {
         s.path = path;
         return s;
       }, py::arg("path"), "Reads a scene file (TOML or glTF); raises haze.Error with haze render's message.");
+#ifdef HAZE_PYTHON_FIT
+  m.def("fit", &fit, py::arg("profile"), py::kw_only(), py::arg("tol") = 0.01, py::arg("order") = py::none(),
+        py::arg("max_order") = 128, py::arg("phase") = false,
+        "haze fit PROFILE --tol TOL (Legendre form): returns (Distribution, or Phase with phase=True; report "
+        "dict: order, met_tolerance, rms_error, max_error, flux_error, ..., legendre, theta_deg and value (the "
+        "azimuthally averaged profile), json (the file haze fit writes)). Raises haze.Error.");
+#endif
   m.def("read_image", [](const std::string& path) {
         haze::images::Image im;
         try {
