@@ -247,6 +247,7 @@ py::dict render(const PyScene& s, int spp, const std::string& method, const std:
   }
   std::unique_ptr<haze::renderer::Integrator> integrator;
   try {
+    py::gil_scoped_release release;  // builds the ray-tracing scene (Embree, shadow volumes)
     integrator = std::make_unique<haze::renderer::Integrator>(s.scene, method, shadows);
   } catch (const std::exception& e) {
     throw Error(e.what());
@@ -417,7 +418,10 @@ PYBIND11_MODULE(haze, m) {
            "shadow_boundaries.L<i>). Releases the GIL; Ctrl-C stops it (KeyboardInterrupt).");
   m.def("load_scene", [](const std::string& path) {
         PyScene s;
-        s.scene = haze::renderer::load_scene(path);
+        {
+          py::gil_scoped_release release;  // meshes and glTF buffers can take a while
+          s.scene = haze::renderer::load_scene(path);
+        }
         s.path = path;
         return s;
       }, py::arg("path"), "Reads a scene file (TOML or glTF); raises haze.Error with haze render's message.");
