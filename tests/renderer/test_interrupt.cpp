@@ -181,6 +181,13 @@ TEST(Interrupt, SigkillNeverLeavesATruncatedImage) {
 // final image, OUT.partial.exr with the finished tiles; --resume gives the uninterrupted image
 // bit for bit and removes the partial file.
 TEST(Interrupt, SignalWritesPartialAndResumeCompletesIt) {
+#if defined(__SANITIZE_ADDRESS__)
+  // Under GCC 12's LeakSanitizer this test process crashes after the test has passed, in the
+  // leak checker's own scan of dynamic TLS at exit ("Tracer caught signal 11", a DTV entry
+  // left stale by glibc's _dl_resize_dtv once the image plugin's libraries are loaded beside
+  // the glTF library's): a sanitizer fault, not a leak. The Release suite runs it.
+  GTEST_SKIP() << "LeakSanitizer's exit-time DTLS scan crashes in this process (GCC 12)";
+#endif
   const std::string scene = std::string(HAZE_TEST_DATA_DIR) + "/../scenes/default.toml";
   struct Case {
     int sig;
@@ -249,6 +256,13 @@ TEST(Interrupt, SignalWritesPartialAndResumeCompletesIt) {
 
 // A resume with other options is refused before rendering, naming both.
 TEST(Interrupt, ResumeWithOtherOptionsIsRefused) {
+#if defined(__SANITIZE_ADDRESS__)
+  // Under GCC 12's LeakSanitizer this test process crashes after the test has passed, in the
+  // leak checker's own scan of dynamic TLS at exit ("Tracer caught signal 11", a DTV entry
+  // left stale by glibc's _dl_resize_dtv once the image plugin's libraries are loaded beside
+  // the glTF library's): a sanitizer fault, not a leak. The Release suite runs it.
+  GTEST_SKIP() << "LeakSanitizer's exit-time DTLS scan crashes in this process (GCC 12)";
+#endif
   const fs::path d = fresh_dir("haze_test_resume_refused");
   std::ofstream(d / "s.toml") << small_scene;
   const fs::path out = d / "o.exr", partial = d / "o.partial.exr", log = d / "log.txt";
